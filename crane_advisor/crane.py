@@ -30,7 +30,7 @@ from .errors import InputError
 from .geometry import BoomPose, SupportPolygon, radius_range
 from .numerics import rocking_time
 from .rules import StabilityRule
-from .spec import CraneSpec, Limits, Simulation
+from .spec import CraneSpec, Limits, Simulation, parse_spec
 from .spec_rigging import Configuration
 
 __all__ = ["Crane", "Drive", "GROUND_CLEARANCE", "clears_ground"]
@@ -152,6 +152,30 @@ class Crane:
         drive = Drive(spec.slew.max_speed, spec.slew.max_torque, extra, working_range)
         ix, iy, iz = (float(x) for x in inertia)
         return cls(spec, polygon, drive, (ix, iy, iz), float(pad_radius), configuration)
+
+    def with_rope(self, rope_length_m: float) -> "Crane":
+        """The same crane in the same configuration with another rope length.
+
+        Parameters
+        ----------
+        rope_length_m : float
+            Boom-tip sheave to payload centre of mass, m.
+
+        Returns
+        -------
+        Crane
+            Built from the spec with ``hoist.rope_length`` replaced (and validated again).
+
+        Examples
+        --------
+        >>> from crane_advisor.spec import load_spec
+        >>> crane = Crane.from_spec(load_spec("crane_specs/lab-crane.yaml"))
+        >>> crane.with_rope(0.4).rope_length
+        0.4
+        """
+        data = self.spec.model_dump(exclude_unset=True)
+        data["hoist"] = {**data["hoist"], "rope_length": rope_length_m}
+        return Crane.from_spec(parse_spec(data, "rope"), self.configuration_name)
 
     @classmethod
     def of(cls, crane_or_spec: "Crane | CraneSpec") -> "Crane":

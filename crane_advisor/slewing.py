@@ -93,6 +93,10 @@ class SlewCase:
         End the simulation at a tip-over.
     profile : tuple of (time s, rate deg/s), optional
         The slew-rate profile of a ``profile`` command.
+    wind_force_n : float
+        Steady horizontal wind force on the payload, N, acting radially outward from the
+        slew axis along the boom (at every instant the direction that adds the most
+        overturning moment); the load starts at rest in its wind-deflected equilibrium.
     """
 
     boom_length_m: float
@@ -108,6 +112,7 @@ class SlewCase:
     settle_periods: float | None = None
     stop_on_tip: bool = True
     profile: tuple[tuple[float, float], ...] | None = None
+    wind_force_n: float = 0.0
 
     def with_(self, **changes: Any) -> "SlewCase":
         """A copy with ``changes``."""
@@ -130,6 +135,7 @@ class SlewCase:
             "settle_periods": self.settle_periods,
             "stop_on_tip": self.stop_on_tip,
             "profile": [list(p) for p in self.profile] if self.profile else None,
+            "wind_force_n": self.wind_force_n,
         }
 
 
@@ -222,6 +228,8 @@ class SlewModel:
         Time step, s.
     settle_time : float
         Time simulated after the slew stops, s.
+    wind_force : float
+        Steady wind force on the load, N, radially outward (0: no wind).
     """
 
     crane: Crane
@@ -234,6 +242,13 @@ class SlewModel:
     eta: float
     dt: float
     settle_time: float
+    wind_force: float = 0.0
+
+    @property
+    def wind_deflection(self) -> float:
+        """Rope inclination (rad) of the load at rest in the wind: ``atan(F / (m g))``,
+        outward."""
+        return math.atan2(self.wind_force, self.load * self.crane.gravity)
 
     def static_cog(self, alpha: np.ndarray) -> np.ndarray:
         """Combined CoG (x, y), m, of the crane at rest with the load hanging plumb, at
@@ -291,6 +306,11 @@ def slew_model(crane: Crane, case: SlewCase) -> SlewModel:
         raise InputError(f"speed: must be a positive slew speed in deg/s, got {case.speed_deg_s!r}")
     if case.end_deg == case.start_deg:
         raise InputError("slew: --from and --to must differ")
+    if not (math.isfinite(case.wind_force_n) and 0 <= case.wind_force_n <= load * crane.gravity):
+        raise InputError(
+            f"wind: the force on the load must lie in [0, its weight {load * crane.gravity:.4g} N], got"
+            f" {case.wind_force_n!r} N"
+        )
     for name, value in (("start", case.start_deg), ("end", case.end_deg)):
         if not (math.isfinite(value) and abs(value) <= 3600):
             raise InputError(f"slew: the {name} angle must be a finite angle within +-3600 deg, got {value!r}")
@@ -314,6 +334,7 @@ def slew_model(crane: Crane, case: SlewCase) -> SlewModel:
         eta=eta,
         dt=dt,
         settle_time=settle,
+        wind_force=case.wind_force_n,
     )
 
 

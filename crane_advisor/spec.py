@@ -71,6 +71,7 @@ from .spec_fields import (  # noqa: F401 - the bounds are documented here too
     Section,
     SpeedDegS,
     Torque,
+    WindSpeed,
     positive,
     working_range_problem,
 )
@@ -267,6 +268,9 @@ class Limits(Section):
     stability_rule: Annotated[StabilityRule, BeforeValidator(_rule)] = Field(
         default=DEFAULT_RULE, description="the rating rule: asme-b30.5, en-13000 or asme-b30.5-on-rubber"
     )
+    chart_wind_speed: WindSpeed = Field(
+        default=9.0, description="m/s, the wind speed the chart allows for a load of 1.2 m^2 wind area per t"
+    )
 
     @model_validator(mode="after")
     def _fraction(self) -> "Limits":
@@ -380,7 +384,7 @@ def spec_digest(spec: CraneSpec) -> str:
     """SHA-256 of the validated spec's canonical JSON: equal for equal cranes.
 
     The optional rigging fields (counterweight, configurations, boom strength, stability
-    rule) enter only when given, so a spec without them keeps the digest it always had.
+    rule, chart wind speed) enter only when given, so a spec without them keeps the digest it always had.
 
     Parameters
     ----------
@@ -399,8 +403,13 @@ def spec_digest(spec: CraneSpec) -> str:
         exclude["configurations"] = True
     if not spec.boom.strength:
         exclude["boom"] = {"strength"}
+    limits = set()
     if spec.limits.stability_rule is DEFAULT_RULE:
-        exclude["limits"] = {"stability_rule"}
+        limits.add("stability_rule")
+    if spec.limits.chart_wind_speed == Limits.model_fields["chart_wind_speed"].default:
+        limits.add("chart_wind_speed")
+    if limits:
+        exclude["limits"] = limits
     return hashlib.sha256(spec.model_dump_json(exclude=exclude).encode()).hexdigest()
 
 

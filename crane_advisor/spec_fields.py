@@ -74,6 +74,7 @@ SPEED_RANGE = _within(0.0, MAX_SLEW_SPEED_DEG_S, "deg/s",
 GRAVITY_RANGE = _within(*GRAVITY_RANGE_M_S2, "m/s^2", "from a small moon to ten times Earth's")
 DURATION_RANGE = _within(0.0, 60.0, "s", "a physics time step of a minute resolves nothing")
 PERIODS_RANGE = _within(0.0, 1000.0, "periods", "a thousand swing periods of settling")
+WIND_RANGE = _within(0.0, 100.0, "m/s", "100 m/s: beyond the strongest hurricane gusts")
 # List lengths: a crane has 3 to 16 outrigger pads, a few boom lengths and a few dozen
 # chart radii; the bounds also keep the pairwise checks (pads, radii x lengths) quick.
 MAX_PADS = 64
@@ -95,6 +96,7 @@ Torque = Annotated[float, _quantity("N*m"), FINITE, AfterValidator(positive), TO
 Inertia = Annotated[float, _quantity("kg*m**2"), FINITE, AfterValidator(non_negative), INERTIA_RANGE]
 Acceleration = Annotated[float, _quantity("m/s**2"), FINITE, AfterValidator(positive), GRAVITY_RANGE]
 Duration = Annotated[float, _quantity("s"), FINITE, AfterValidator(positive), DURATION_RANGE]
+WindSpeed = Annotated[float, _quantity("m/s"), FINITE, AfterValidator(positive), WIND_RANGE]
 Fraction = Annotated[float, FINITE]
 ONE_OR_LIST = BeforeValidator(lambda v: v if isinstance(v, list) else [v])
 

@@ -4,8 +4,8 @@ One module per command group (:mod:`.chart`, :mod:`.shaping`, :mod:`.simulate`,
 :mod:`.envelope`); shared options in :mod:`.options`. Each command parses its
 arguments, checks its output files (:func:`crane_advisor.files.check_output`: not an
 input, writable) before any work, calls the library and renders the result. Errors a
-user can cause end as one message on stderr and exit code 2; Ctrl-C ends with exit
-code 130 (after ``envelope`` and ``report`` say how to resume).
+user can cause end as one message on stderr and exit code 2; a lift that is not
+permitted ends with exit code 3 (:mod:`.lift`); Ctrl-C ends with exit code 130 (after ``envelope`` and ``report`` say how to resume).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import typer
 
 from .. import __version__
 from ..errors import CraneAdvisorError
-from . import calibrate, chart, envelope, options, shaping, simulate
+from . import calibrate, chart, envelope, lift, options, shaping, simulate
 
 __all__ = ["app", "main", "run"]
 
@@ -53,7 +53,7 @@ def _root(
 
 
 for _command in (chart.validate, chart.chart, shaping.shaper, shaping.shape, simulate.simulate,
-                 shaping.similarity, envelope.envelope, envelope.report, calibrate.calibrate):
+                 shaping.similarity, envelope.envelope, envelope.report, lift.lift, calibrate.calibrate):
     app.command()(_command)
 
 

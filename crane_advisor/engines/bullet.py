@@ -9,7 +9,9 @@ rope being the massless link between them.
 
 PyBullet defaults that would falsify the dynamics are switched off: body linear
 and angular damping (0.04 by default), joint damping, and the motors on the rope
-joint (a spherical joint holds its pose unless its motor force is zeroed). The
+joint (a spherical joint holds its pose unless its motor force is zeroed). A steady
+wind force on the payload is applied every step (``applyExternalForce`` at its centre of
+mass). The
 slew drive is PyBullet's VELOCITY_CONTROL with ``force = slew.max_torque``: a
 velocity constraint whose impulse per step is capped at tau_max dt, i.e. a
 torque-limited speed controller as the seed paper uses.
@@ -149,6 +151,9 @@ class BulletWorld:
             angularDamping=0.0, jointDamping=0.0, physicsClientId=c,
         )
         pb.resetJointState(body, 0, start_angle, 0.0, physicsClientId=c)
+        # the load at rest in the wind: the rope leans outward, a rotation about the boom frame's -y
+        half = -0.5 * model.wind_deflection
+        pb.resetJointStateMultiDof(body, 1, [0.0, math.sin(half), 0.0, math.cos(half)], physicsClientId=c)
         pb.setJointMotorControlMultiDof(
             body, 1, pb.POSITION_CONTROL, targetPosition=[0, 0, 0, 1], targetVelocity=[0, 0, 0],
             positionGain=0, velocityGain=0, force=[0, 0, 0], physicsClientId=c,
@@ -162,6 +167,15 @@ class BulletWorld:
             self.body, 0, pb.VELOCITY_CONTROL, targetVelocity=rate, force=torque, physicsClientId=self.client
         )
 
+    def push(self, force: float) -> None:
+        """Apply the wind force (N) on the payload for the next step, horizontal and
+        radially outward along the boom (PyBullet clears external forces every step)."""
+        c = self.client
+        angle = pb.getJointState(self.body, 0, physicsClientId=c)[0]
+        centre = pb.getLinkState(self.body, 1, physicsClientId=c)[0]
+        pb.applyExternalForce(self.body, 1, [force * math.cos(angle), force * math.sin(angle), 0.0], centre,
+                              pb.WORLD_FRAME, physicsClientId=c)
+
     # -- one slew ---------------------------------------------------------------------
 
     def run(self, crane: Crane, case: SlewCase, keep_trace: bool = False) -> SlewResult:
@@ -171,7 +185,10 @@ class BulletWorld:
         c = self.client
         body = self.build(model, math.radians(case.start_deg))
         torque = crane.drive.max_torque_n_m
+        wind = model.wind_force
         for _ in range(int(round(SETTLE_S / model.dt))):
+            if wind:
+                self.push(wind)
             pb.stepSimulation(physicsClientId=c)
 
         n_command = len(command.rate)
@@ -190,6 +207,8 @@ class BulletWorld:
                 pb.setJointMotorControl2(body, 0, pb.VELOCITY_CONTROL, targetVelocity=rate, force=torque,
                                          physicsClientId=c)
                 last = rate
+            if wind:
+                self.push(wind)
             pb.stepSimulation(physicsClientId=c)
             if (k + 1) % every and k + 1 < n_total:
                 continue

@@ -13,8 +13,9 @@ Physics, per step dt:
 * drive: tau = clip(J (w_ref - w)/dt - tau_rope, -tau_max, tau_max),
   alpha'' = (tau + tau_rope)/J, with J the slewing inertia without the load and
   tau_rope the z-moment of the rope tension at the tip.
-* load (Cartesian, r = p - q the rope vector, |r| = l): p'' = g - lambda r/(m l),
-  lambda = (m/l)(r . (g - q'') + |r'|^2) (rope tension, N), RK4 with the tip q(t)
+* load (Cartesian, r = p - q the rope vector, |r| = l): p'' = g + f - lambda r/(m l),
+  lambda = (m/l)(r . (g + f - q'') + |r'|^2) (rope tension, N), with f = F_w/m e_r the
+  wind's acceleration (radially outward along the boom), RK4 with the tip q(t)
   following the step's constant alpha''; the constraint is re-projected after
   each step.
 * stability (quasi-static, physics notes on the seed's eq. 1 generalised): the
@@ -105,7 +106,7 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
         rates, model.dt, math.radians(case.start_deg), pose.radius, pose.tip_z, model.rope_length,
         model.load, crane.gravity, model.slew_inertia, crane.drive.max_torque_n_m, crane.polygon.normals,
         crane.polygon.offsets, masses, points, crane.tipping_inertia(), product_xz, math.radians(TIP_TILT_DEG),
-        case.stop_on_tip, out,
+        case.stop_on_tip, model.wind_force / model.load, out,
     )
     trace = _trace(out[:n], model)
     return summarize(trace, command, model, case, "pendulum", tip_index if tip_index >= 0 else None, keep_trace)
@@ -128,15 +129,17 @@ def _rigid_parts(model: SlewModel) -> tuple[np.ndarray, np.ndarray]:
 def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, height: float, rope: float,
                load: float, g: float, inertia: float, tau_max: float, normals: np.ndarray, offsets: np.ndarray,
                masses: np.ndarray, points: np.ndarray, own_inertia: np.ndarray, product_xz: float,
-               tip_tilt: float, stop_on_tip: bool, out: np.ndarray) -> tuple[int, int]:
+               tip_tilt: float, stop_on_tip: bool, wind: float, out: np.ndarray) -> tuple[int, int]:
     n_total = rates.shape[0]
     n_edges = offsets.shape[0]
     alpha = alpha0
     omega = 0.0
-    # load at rest, plumb below the tip
-    px = radius * math.cos(alpha)
-    py = radius * math.sin(alpha)
-    pz = height - rope
+    # load at rest below the tip, deflected outward by the wind (atan(f / g))
+    lean = math.atan2(wind, g)
+    reach = radius + rope * math.sin(lean)
+    px = reach * math.cos(alpha)
+    py = reach * math.sin(alpha)
+    pz = height - rope * math.cos(lean)
     vx = vy = vz = 0.0
     phi = 0.0
     phi_dot = 0.0
@@ -152,7 +155,8 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
         wx, wy, wz = vx - qdx, vy - qdy, vz
         # q'' for zero drive acceleration (centripetal only) gives the tension that sets tau_rope
         qddx, qddy = -radius * omega * omega * ca, -radius * omega * omega * sa
-        lam = load / rope * (rx * (-qddx) + ry * (-qddy) + rz * (-g) + wx * wx + wy * wy + wz * wz)
+        lam = load / rope * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
+                             + wx * wx + wy * wy + wz * wz)
         fx, fy = lam * rx / rope, lam * ry / rope
         tau_rope = qx * fy - qy * fx
         needed = inertia * (rates[k] - omega) / dt - tau_rope
@@ -161,16 +165,16 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
 
         # RK4 of the load over the step, tip moving with constant acc
         h = 0.5 * dt
-        a1 = _load_accel(px, py, pz, vx, vy, vz, 0.0, alpha, omega, acc, radius, height, rope, g)
+        a1 = _load_accel(px, py, pz, vx, vy, vz, 0.0, alpha, omega, acc, radius, height, rope, g, wind)
         x2, y2, z2 = px + h * vx, py + h * vy, pz + h * vz
         u2, v2, w2 = vx + h * a1[0], vy + h * a1[1], vz + h * a1[2]
-        a2 = _load_accel(x2, y2, z2, u2, v2, w2, h, alpha, omega, acc, radius, height, rope, g)
+        a2 = _load_accel(x2, y2, z2, u2, v2, w2, h, alpha, omega, acc, radius, height, rope, g, wind)
         x3, y3, z3 = px + h * u2, py + h * v2, pz + h * w2
         u3, v3, w3 = vx + h * a2[0], vy + h * a2[1], vz + h * a2[2]
-        a3 = _load_accel(x3, y3, z3, u3, v3, w3, h, alpha, omega, acc, radius, height, rope, g)
+        a3 = _load_accel(x3, y3, z3, u3, v3, w3, h, alpha, omega, acc, radius, height, rope, g, wind)
         x4, y4, z4 = px + dt * u3, py + dt * v3, pz + dt * w3
         u4, v4, w4 = vx + dt * a3[0], vy + dt * a3[1], vz + dt * a3[2]
-        a4 = _load_accel(x4, y4, z4, u4, v4, w4, dt, alpha, omega, acc, radius, height, rope, g)
+        a4 = _load_accel(x4, y4, z4, u4, v4, w4, dt, alpha, omega, acc, radius, height, rope, g, wind)
         sixth = dt / 6.0
         px += sixth * (vx + 2.0 * u2 + 2.0 * u3 + u4)
         py += sixth * (vy + 2.0 * v2 + 2.0 * v3 + v4)
@@ -196,7 +200,8 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
         # ground reaction: gravity and d'Alembert forces of the rigid parts, rope at the tip
         qddx = -radius * omega * omega * ca - radius * acc * sa
         qddy = -radius * omega * omega * sa + radius * acc * ca
-        lam = load / rope * (rx * (-qddx) + ry * (-qddy) + rz * (-g) + wx * wx + wy * wy + wz * wz)
+        lam = load / rope * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
+                             + wx * wx + wy * wy + wz * wz)
         fz_total = 0.0
         mx = 0.0
         my = 0.0
@@ -283,8 +288,9 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
 @numba.njit(cache=True, inline="always")
 def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float, tau: float, alpha: float,
                 omega: float, acc: float, radius: float, height: float, rope: float,
-                g: float) -> tuple[float, float, float]:
-    """Load acceleration (m/s^2) on the rope from a tip moving with constant slew acc."""
+                g: float, wind: float) -> tuple[float, float, float]:
+    """Load acceleration (m/s^2) on the rope from a tip moving with constant slew acc,
+    with the wind's acceleration ``wind`` (m/s^2) radially outward along the boom."""
     a = alpha + omega * tau + 0.5 * acc * tau * tau
     w = omega + acc * tau
     ca, sa = math.cos(a), math.sin(a)
@@ -294,9 +300,10 @@ def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float
     qddy = -radius * w * w * sa + radius * acc * ca
     rx, ry, rz = px - qx, py - qy, pz - height
     wx, wy, wz = vx - qdx, vy - qdy, vz
-    # tension per unit mass over rope length: (r.(g - q'') + |r'|^2) / l^2
-    k = (rx * (-qddx) + ry * (-qddy) + rz * (-g) + wx * wx + wy * wy + wz * wz) / (rope * rope)
-    return (-k * rx, -k * ry, -g - k * rz)
+    fx, fy = wind * ca, wind * sa
+    # tension per unit mass over rope length: (r.(g + f - q'') + |r'|^2) / l^2
+    k = (rx * (fx - qddx) + ry * (fy - qddy) + rz * (-g) + wx * wx + wy * wy + wz * wz) / (rope * rope)
+    return (fx - k * rx, fy - k * ry, -g - k * rz)
 
 
 def _trace(out: np.ndarray, model: SlewModel) -> Trace:

@@ -39,10 +39,12 @@ __all__ = [
 ]
 
 #: Package files that cannot change a simulation's result (display, documents, the
-#: command line, advice drawn from results). Every other module is hashed into the key.
+#: command line, advice drawn from results; the lift's wind force and ground enter a
+#: simulation only through its case, which is in the key). Every other module is hashed
+#: into the key.
 PRESENTATION_MODULES = frozenset({
     "__init__.py", "__main__.py", "advisory.py", "files.py", "formatting.py", "plots.py",
-    "cli/", "report/",
+    "lift.py", "wind.py", "ground.py", "cli/", "report/",
 })
 
 _PACKAGE = Path(__file__).resolve().parents[1]

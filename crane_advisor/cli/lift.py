@@ -1,0 +1,232 @@
+"""``lift``: the check of one planned lift, its lift plan and the operator's cab card."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+
+from ..engines import Engine
+from ..formatting import Units
+from .options import (
+    ConfigOpt,
+    JsonOpt,
+    SpecArg,
+    UnitsOpt,
+    console,
+    err_console,
+    load_crane,
+    optional_quantity,
+    print_json,
+    quantity,
+    written,
+)
+
+if TYPE_CHECKING:
+    from ..crane import Crane
+    from ..formatting import UnitSystem
+    from ..lift import Lift, LiftRequest
+
+__all__ = ["lift", "NOT_PERMITTED_EXIT"]
+
+#: Exit code of a lift that is not permitted (2 is bad input).
+NOT_PERMITTED_EXIT = 3
+
+EngineOpt = Annotated[Engine, typer.Option("--engine", help="pybullet (the answer) or pendulum (fast first pass).")]
+
+
+def lift(
+    spec_file: SpecArg,
+    boom_length: Annotated[str, typer.Option("--boom-length", help="Boom length (m, or with a unit).", metavar="L")],
+    radius: Annotated[str, typer.Option("--radius", help="Working radius, slew axis to hoist line (m, or with a unit).", metavar="R")],
+    load: Annotated[str, typer.Option("--load", help="The payload (kg, or with a unit such as '12 t', '26000 lb'); rigging and hook block are added.", metavar="M")],
+    rigging: Annotated[str, typer.Option("--rigging", help="Slings, spreader and other rigging below the hook (kg, or with a unit).", metavar="M")] = "0",
+    rope: Annotated[str | None, typer.Option("--rope", help="Actual rope length, boom-tip sheave to the load's centre of mass (m or unit; default: the spec's).", metavar="L")] = None,
+    start: Annotated[str, typer.Option("--from", help="Slew sector start: deg, or with a unit (0 = boom over the front).", metavar="ANGLE")] = "90",
+    end: Annotated[str, typer.Option("--to", help="Slew sector end: deg, or with a unit.", metavar="ANGLE")] = "180",
+    wind: Annotated[str | None, typer.Option("--wind", help="Wind speed expected at the load, e.g. '7 m/s', '25 km/h' (default: still air).", metavar="V")] = None,
+    sail_area: Annotated[str | None, typer.Option("--sail-area", help="The load's projected area facing the wind (m^2, or with a unit; default: the chart's 1.2 m^2/t of wind resistance area).", metavar="A")] = None,
+    drag: Annotated[float, typer.Option("--cw", help="Drag coefficient c_w of the load.", metavar="CW")] = 1.2,
+    mat: Annotated[str | None, typer.Option("--mat", help="Outrigger mat under each pad, e.g. '1.2 m x 1.2 m' or '4 ft x 6 ft'.", metavar="W x L")] = None,
+    soil: Annotated[str | None, typer.Option("--soil", help="Allowable ground pressure ('200 kPa') or a soil class: soft-clay, firm-clay, stiff-clay, hard-clay, loose-sand, compact-sand, loose-gravel, medium-gravel, dense-gravel.", metavar="P|CLASS")] = None,
+    reserve: Annotated[float, typer.Option("--reserve", help="Stability reserve of the advice: the dynamic margin keeps at least this fraction of the static margin.", metavar="F")] = 0.25,
+    engine: EngineOpt = Engine.PYBULLET,
+    units: UnitsOpt = Units.SI,
+    as_json: JsonOpt = False,
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="Write the lift plan PDF (static and dynamic results, assumptions, sign-off).", metavar="PLAN.pdf")] = None,
+    card: Annotated[Path | None, typer.Option("--card", help="Write the one-page cab card PDF for the operator.", metavar="CARD.pdf")] = None,
+    date: Annotated[str | None, typer.Option("--date", help="Date printed on the PDFs, YYYY-MM-DD (default: today).", metavar="YYYY-MM-DD")] = None,
+    config: ConfigOpt = None,
+) -> None:
+    """Check one planned lift: the gross load against the chart, the pad loads and mat
+    pressures over the slew sector, the wind limit for this load, and the highest slew
+    speed with and without the shaper at which no pad lifts off and the stability reserve
+    is kept. Exit code 0 when the lift is permitted, 3 when it is not (every reason is
+    listed), 2 for bad input.
+    """
+    from ..advisory import parse_date
+    from ..files import check_output, output_errors, write_atomic
+    from ..formatting import UnitSystem
+    from ..ground import parse_mat, parse_soil
+    from ..lift import LiftRequest
+
+    for path, what in ((output, "-o"), (card, "--card")):
+        if path is not None:
+            check_output(path, [spec_file], what)
+    if output is not None and card is not None and output.resolve() == card.resolve():
+        from ..errors import InputError
+
+        raise InputError("--card: must be another file than -o")
+    when = parse_date(date)
+    crane = load_crane(spec_file, config)
+    request = LiftRequest(
+        boom_length_m=quantity(boom_length, "m", "--boom-length"),
+        radius_m=quantity(radius, "m", "--radius"),
+        load_kg=quantity(load, "kg", "--load"),
+        rigging_kg=quantity(rigging, "kg", "--rigging"),
+        rope_m=optional_quantity(rope, "m", "--rope"),
+        start_deg=quantity(start, "deg", "--from"),
+        end_deg=quantity(end, "deg", "--to"),
+        wind_m_s=_wind(wind),
+        sail_area_m2=optional_quantity(sail_area, "m**2", "--sail-area"),
+        drag_coefficient=drag,
+        mat=None if mat is None else parse_mat(mat),
+        soil=None if soil is None else parse_soil(soil),
+        reserve=reserve,
+        engine=engine,
+    )
+    result = _check(crane, request)
+    u = UnitSystem(units)
+    if output is not None or card is not None:
+        from ..report.lift_pages import render_card, render_plan
+
+        for path, render in ((output, render_plan), (card, render_card)):
+            if path is not None:
+                with output_errors(path, "-o" if path is output else "--card"):
+                    write_atomic(path, render(result, u, when))
+                written(path)
+    if as_json:
+        print_json(result.to_dict())
+    else:
+        _print_lift(result, u)
+    if not result.permitted:
+        raise typer.Exit(NOT_PERMITTED_EXIT)
+
+
+def _wind(text: str | None) -> float | None:
+    from ..errors import InputError
+
+    value = optional_quantity(text, "m/s", "--wind")
+    if value is not None and not (math.isfinite(value) and 0 <= value <= 100):
+        raise InputError(f"--wind: must lie in 0 to 100 m/s, got {text!r}")
+    return value
+
+
+def _check(crane: "Crane", request: "LiftRequest") -> "Lift":
+    """check_lift with a progress bar on stderr; Ctrl-C exits 130."""
+    from rich.progress import BarColumn, Progress, TaskProgressColumn, TextColumn, TimeElapsedColumn
+
+    from ..lift import check_lift
+
+    with Progress(TextColumn("slews"), BarColumn(), TaskProgressColumn(), TimeElapsedColumn(),
+                  console=err_console(), transient=True) as bar:
+        task = bar.add_task("slews", total=None)
+        try:
+            return check_lift(crane, request,
+                              progress=lambda done, total: bar.update(task, completed=done, total=total))
+        except KeyboardInterrupt:
+            pass
+    typer.echo("interrupted: the lift was not checked", err=True)
+    raise typer.Exit(130)
+
+
+def _print_lift(result: "Lift", u: "UnitSystem") -> None:
+    from rich.table import Table
+
+    from ..formatting import fmt_angle, fmt_fixed, fmt_length, fmt_mass, fmt_number, fmt_seconds
+    from ..report.lift_pages import band_text, force_text, pressure_text, speed_text
+
+    out = console()
+    r = result.request
+    crane = result.crane
+    config = f", configuration {crane.configuration_name}" if crane.configuration_name else ""
+    out.print(f"{crane.name}{config}: boom {fmt_length(r.boom_length_m, u)}, radius {fmt_length(r.radius_m, u)},"
+              f" rope {fmt_length(crane.rope_length, u)}, slew {r.start_deg:g} -> {r.end_deg:g} deg,"
+              f" engine {r.engine.value}", markup=False, highlight=False)
+    if result.permitted:
+        out.print("LIFT PERMITTED", style="bold green", markup=False)
+    else:
+        out.print("LIFT NOT PERMITTED", style="bold red", markup=False)
+        for _, text in result.reasons:
+            out.print(f"  - {text}", markup=False, highlight=False)
+
+    static = Table(title="Static", show_header=False)
+    rated = result.cell.rated_load_kg
+    static.add_row("load + rigging + hook block", f"{fmt_mass(r.load_kg, u)} + {fmt_mass(r.rigging_kg, u)} +"
+                   f" {fmt_mass(crane.hook_mass, u)} = {fmt_mass(result.gross_load_kg, u)} gross")
+    static.add_row("rated load at this radius", "not rated: " + (result.cell.note or "") if rated is None
+                   else f"{fmt_mass(rated, u)} ({result.cell.limit.value if result.cell.limit else ''})")
+    static.add_row("utilisation", "-" if result.utilisation is None else f"{100 * result.utilisation:.0f} %")
+    w = result.wind
+    static.add_row("wind", f"{'still air' if w.speed_m_s is None else f'{w.speed_m_s:.1f} m/s'}; permitted for this"
+                   f" load {w.permissible_m_s:.1f} m/s (chart {w.chart_wind_speed_m_s:g} m/s); force on the load"
+                   f" {force_text(w.force_n, u)}")
+    if result.needed_mat_area_m2 is not None:
+        static.add_row("mat area needed", f"{fmt_number(u.length(1.0) ** 2 * result.needed_mat_area_m2, u.length_unit)}^2"
+                       " per pad")
+    out.print(static)
+
+    pads = Table(title=f"Outrigger pads: the largest reaction over {r.start_deg:g} -> {r.end_deg:g} deg"
+                 " (rigid carrier, wind outward)")
+    for col in ("pad", f"x ({u.length_unit})", f"y ({u.length_unit})", "reaction", "at slew", "under mat",
+                "ground"):
+        pads.add_column(col, justify="right")
+    for i, p in enumerate(result.pads, 1):
+        pads.add_row(str(i), f"{u.length(p.x_m):.2f}", f"{u.length(p.y_m):.2f}", force_text(p.reaction_n, u),
+                     fmt_angle(p.slew_angle_deg, 0), pressure_text(p.pressure_pa, u),
+                     "-" if p.ok is None else ("ok" if p.ok else "TOO HIGH"))
+    out.print(pads)
+
+    if result.unshaped is not None and result.shaped is not None:
+        dyn = Table(title=f"Slew speed ({result.drive_max_deg_s:g} deg/s drive max; reserve {100 * r.reserve:.0f} %"
+                    " of the static margin, no lift-off)")
+        dyn.add_column("")
+        dyn.add_column("shaper OFF", justify="right")
+        dyn.add_column("shaper ON", justify="right")
+        limits = (result.unshaped, result.shaped)
+
+        def above(value: float | None, limit: float) -> str:
+            return f"none up to {limit:.1f} deg/s" if value is None else f"{value:.1f} deg/s"
+
+        rows = [
+            ("RECOMMENDED max", [f"{s.joystick_percent} % = {speed_text(s.recommended_deg_s)}" for s in limits]),
+            ("max speed keeping the reserve", [("up to the scan limit " if s.limited else "")
+                                               + f"{s.max_safe_deg_s:.1f} deg/s" for s in limits]),
+            ("lowest lift-off speed", [above(s.lift_off_deg_s, s.scan_limit_deg_s) for s in limits]),
+            ("lowest tip-over speed", [above(s.tip_over_deg_s, s.scan_limit_deg_s) for s in limits]),
+        ]
+        at = [s.at_recommended for s in limits]
+        rows += [
+            ("at the recommended speed: peak swing", [fmt_angle(a.peak_swing_deg) if a else "-" for a in at]),
+            ("  swing left after the stop", [fmt_angle(a.residual_swing_deg) if a else "-" for a in at]),
+            ("  slew time", [fmt_seconds(a.completion_time_s, 1) if a else "-" for a in at]),
+            ("  min stability margin", [fmt_fixed(a.min_stability_margin, 2) if a else "-" for a in at]),
+        ]
+        for label, values in rows:
+            dyn.add_row(label, *values)
+        out.print(dyn)
+
+    band = result.rope_band_m
+    sh = result.shaper
+    impulses = ", ".join(f"{a:.3f} at {t:.3f} s" for a, t in zip(sh.amplitudes, sh.times))
+    out.print(f"shaper {sh.name.upper()} for the {fmt_length(crane.rope_length, u)} rope: swing frequency"
+              f" {sh.omega_n:.3f} rad/s ({sh.omega_n / (2 * math.pi):.3f} Hz); impulses {impulses}",
+              markup=False, highlight=False)
+    if band is not None:
+        out.print(f"re-set the shaper if the rope leaves {band_text(band, u)}"
+                  f" (residual swing within {100 * result.band.level:.0f} % of unshaped)", markup=False,
+                  highlight=False)
+    for note in result.notes:
+        out.print(f"note: {note}", markup=False, highlight=False, style="dim")

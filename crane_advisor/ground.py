@@ -1,0 +1,176 @@
+"""The ground under the outrigger pads: mats, soil classes and bearing pressure.
+
+Each pad's reaction spreads over its mat (a rigid rectangle: uniform pressure,
+``p = R / (w l)``); the pressure must not exceed the ground's allowable bearing
+pressure. Named soil classes carry presumed allowable bearing values after BS 8004:1986,
+Table 1 (also used by the CPA's *Ground conditions for construction plant*), at the
+lower end of each range, and half the stated bound for classes given only as "less
+than": a first check for planning. A geotechnical assessment of the site governs.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+from .errors import InputError
+from .units import to_unit
+
+__all__ = ["SOIL_CLASSES", "Soil", "Mat", "parse_soil", "parse_mat", "needed_mat_area"]
+
+#: Presumed allowable bearing pressure by soil class, Pa (module docstring).
+SOIL_CLASSES: dict[str, tuple[float, str]] = {
+    "soft-clay": (37.5e3, "soft clays and silts (BS 8004: < 75 kPa)"),
+    "firm-clay": (75e3, "firm clay (BS 8004: 75-150 kPa)"),
+    "stiff-clay": (150e3, "stiff clay (BS 8004: 150-300 kPa)"),
+    "hard-clay": (300e3, "very stiff boulder clay and hard clay (BS 8004: 300-600 kPa)"),
+    "loose-sand": (50e3, "loose sand (BS 8004: < 100 kPa)"),
+    "compact-sand": (300e3, "compact sand (BS 8004: > 300 kPa)"),
+    "loose-gravel": (100e3, "loose gravel (BS 8004: < 200 kPa)"),
+    "medium-gravel": (200e3, "medium dense gravel (BS 8004: 200-600 kPa)"),
+    "dense-gravel": (600e3, "dense gravel, dense sand and gravel (BS 8004: > 600 kPa)"),
+}
+
+
+@dataclass(frozen=True)
+class Soil:
+    """The ground's allowable bearing pressure.
+
+    Attributes
+    ----------
+    allowable_pa : float
+        Pa.
+    name : str or None
+        The soil class it was taken from (None: given as a pressure).
+    description : str or None
+        The class in words, with its source.
+    """
+
+    allowable_pa: float
+    name: str | None = None
+    description: str | None = None
+
+
+@dataclass(frozen=True)
+class Mat:
+    """A rigid rectangular outrigger mat.
+
+    Attributes
+    ----------
+    width_m, length_m : float
+        m.
+    """
+
+    width_m: float
+    length_m: float
+
+    @property
+    def area_m2(self) -> float:
+        """m^2."""
+        return self.width_m * self.length_m
+
+    def pressure(self, reaction_n: float) -> float:
+        """Uniform ground pressure (Pa) under the mat carrying ``reaction_n`` N.
+
+        Parameters
+        ----------
+        reaction_n : float
+            The pad's reaction, N.
+
+        Returns
+        -------
+        float
+            Pa.
+
+        Examples
+        --------
+        >>> Mat(1.2, 1.2).pressure(144_000.0)
+        100000.0
+        """
+        return reaction_n / self.area_m2
+
+
+def parse_soil(text: str) -> Soil:
+    """A soil given as a class name (:data:`SOIL_CLASSES`) or an allowable pressure.
+
+    Parameters
+    ----------
+    text : str
+        e.g. ``"stiff-clay"``, ``"200 kPa"``, ``"4000 lbf/ft^2"`` (a bare number is Pa).
+
+    Returns
+    -------
+    Soil
+
+    Examples
+    --------
+    >>> parse_soil("firm-clay").allowable_pa
+    75000.0
+    >>> parse_soil("0.2 MPa").allowable_pa
+    200000.0
+    """
+    key = text.strip().lower().replace("_", "-").replace(" ", "-")
+    if key in SOIL_CLASSES:
+        value, description = SOIL_CLASSES[key]
+        return Soil(value, key, description)
+    if not re.match(r"^\s*[-+.\d]", text):
+        names = ", ".join(SOIL_CLASSES)
+        raise InputError(f"soil: {text[:60]!r} is neither a pressure nor a soil class; the classes: {names}")
+    value = to_unit(text, "Pa", "soil")
+    if not (math.isfinite(value) and 1e3 <= value <= 1e8):
+        raise InputError(f"soil: the allowable pressure must lie in 1 kPa to 100 MPa, got {value:g} Pa")
+    return Soil(value)
+
+
+def parse_mat(text: str) -> Mat:
+    """A mat given as ``"W x L"`` (each a length with its unit; bare numbers are m) or
+    one length for a square mat.
+
+    Parameters
+    ----------
+    text : str
+        e.g. ``"1.2 m x 1.2 m"``, ``"4 ft x 6 ft"``, ``"1.5"``.
+
+    Returns
+    -------
+    Mat
+
+    Examples
+    --------
+    >>> parse_mat("1.2 m x 1.5 m")
+    Mat(width_m=1.2, length_m=1.5)
+    >>> parse_mat("2")
+    Mat(width_m=2.0, length_m=2.0)
+    """
+    parts = re.split(r"\s*[x\u00d7*]\s*(?=[-+.\d])", text.strip(), maxsplit=1)
+    sides = [to_unit(part, "m", "mat") for part in parts]
+    if len(sides) == 1:
+        sides *= 2
+    for side in sides:
+        if not (math.isfinite(side) and 0.05 <= side <= 20.0):
+            raise InputError(f"mat: each side must lie in 0.05 m to 20 m, got {side:g} m")
+    return Mat(sides[0], sides[1])
+
+
+def needed_mat_area(reaction_n: float, soil: Soil) -> float:
+    """Mat area (m^2) that keeps the pressure of ``reaction_n`` within the soil's allowable.
+
+    Parameters
+    ----------
+    reaction_n : float
+        The largest pad reaction, N.
+    soil : Soil
+        The ground.
+
+    Returns
+    -------
+    float
+        m^2.
+
+    Examples
+    --------
+    >>> needed_mat_area(300_000.0, Soil(150e3))
+    2.0
+    """
+    return reaction_n / soil.allowable_pa

@@ -1,0 +1,517 @@
+"""The PDFs of one checked lift (:class:`~crane_advisor.lift.Lift`): the operator's one-page
+cab card and the planner's lift plan.
+
+Both only render: every verdict and number comes from the ``Lift``. Speed limits are
+rounded down (a limit is never rounded up). Output is byte-for-byte reproducible for the
+same lift, units and date (reportlab with ``invariant=1``).
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import io
+import math
+from xml.sax.saxutils import escape
+
+from reportlab.lib import colors
+from reportlab.lib.pagesizes import A4, A5, landscape
+from reportlab.lib.styles import ParagraphStyle
+from reportlab.pdfgen.canvas import Canvas
+from reportlab.platypus import KeepTogether, Paragraph, SimpleDocTemplate, Spacer, Table, TableStyle
+
+from .. import __version__
+from ..formatting import (
+    Units,
+    UnitSystem,
+    fmt_angle,
+    fmt_fixed,
+    fmt_force,
+    fmt_length,
+    fmt_mass,
+    fmt_number,
+    fmt_seconds,
+)
+from ..lift import Lift, SpeedLimits
+from ..units import FT, LBF, rpm_from_deg_s
+
+__all__ = ["render_card", "render_plan", "card_lines", "speed_text", "pressure_text", "force_text", "band_text"]
+
+FONT, BOLD = "Helvetica", "Helvetica-Bold"
+GREEN, RED, AMBER = colors.HexColor("#1a7f37"), colors.HexColor("#c62828"), colors.HexColor("#b26a00")
+GRID = colors.HexColor("#999999")
+HEADER_FILL = colors.HexColor("#eeeeee")
+
+
+def speed_text(deg_s: float) -> str:
+    """A speed limit rounded down: '19.9 deg/s, 3.32 rpm'.
+
+    Parameters
+    ----------
+    deg_s : float
+        deg/s.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> speed_text(19.97)
+    '19.9 deg/s, 3.32 rpm'
+    """
+    down = math.floor(deg_s * 10 + 1e-9) / 10
+    rpm = math.floor(rpm_from_deg_s(deg_s) * 100 + 1e-9) / 100
+    return f"{down:.1f} deg/s, {rpm:.2f} rpm"
+
+
+def pressure_text(pa: float | None, units: UnitSystem) -> str:
+    """A ground pressure: kPa (SI) or lbf/ft^2 (imperial), 3 significant digits.
+
+    Parameters
+    ----------
+    pa : float or None
+        Pa.
+    units : UnitSystem
+        Display units.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> pressure_text(150e3, UnitSystem("si")), pressure_text(47.880259, UnitSystem("imperial"))
+    ('150 kPa', '1.00 lbf/ft^2')
+    """
+    from ..formatting import fmt_number
+
+    if pa is None:
+        return "-"
+    if units.name == Units.IMPERIAL.value:
+        return fmt_number(pa * FT**2 / LBF, "lbf/ft^2")
+    return fmt_number(pa / 1e3, "kPa")
+
+
+def force_text(n: float, units: UnitSystem) -> str:
+    """A force: N below 10 kN, else kN (SI); lbf (imperial); 3 significant digits.
+
+    Parameters
+    ----------
+    n : float
+        N.
+    units : UnitSystem
+        Display units.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> force_text(27.04, UnitSystem("si")), force_text(152_300.0, UnitSystem("si"))
+    ('27.0 N', '152 kN')
+    """
+    from ..formatting import fmt_number
+
+    if units.name == Units.SI.value and abs(n) < 1e4:
+        return fmt_number(n, "N")
+    return fmt_force(n, units)
+
+
+def band_text(band: tuple[float, float], units: UnitSystem) -> str:
+    """A rope-length band, its ends rounded inward to 3 significant digits (the band printed
+    never reaches beyond the computed one).
+
+    Parameters
+    ----------
+    band : (float, float)
+        Shortest and longest rope, m.
+    units : UnitSystem
+        Display units.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> band_text((0.54200, 0.604089), UnitSystem("si"))
+    '0.542 - 0.604 m'
+    """
+    low, high = (units.length(x) for x in band)
+    step = 10.0 ** (math.floor(math.log10(high)) - 2)
+    low_r, high_r = math.ceil(low / step - 1e-9) * step, math.floor(high / step + 1e-9) * step
+    decimals = max(0, -int(math.floor(math.log10(step))))
+    return f"{low_r:.{decimals}f} - {high_r:.{decimals}f} {units.length_unit}"
+
+
+def _wind_text(m_s: float, units: UnitSystem) -> str:
+    """A wind-speed limit, rounded down: m/s and km/h (SI), mph and m/s (imperial)."""
+    down = f"{math.floor(m_s * 10 + 1e-9) / 10:.1f} m/s"
+    if units.name == Units.IMPERIAL.value:
+        return f"{math.floor(m_s / 0.44704 + 1e-9):.0f} mph ({down})"
+    return f"{down} ({math.floor(m_s * 3.6 + 1e-9):.0f} km/h)"
+
+
+def card_lines(lift: Lift, units: UnitSystem) -> dict[str, object]:
+    """What the cab card says, as text: the header, the two slew limits, the warnings.
+
+    Parameters
+    ----------
+    lift : Lift
+        The checked lift.
+    units : UnitSystem
+        Display units.
+
+    Returns
+    -------
+    dict
+        ``header`` (list of str), ``permitted`` (bool), ``slew`` (list of (label, percent
+        text, speed text)), ``warnings`` (list of str), ``reasons`` (list of str), ``footer`` (str).
+    """
+    r, crane = lift.request, lift.crane
+    config = f" - {crane.configuration_name}" if crane.configuration_name else ""
+    header = [
+        f"{crane.name}{config}",
+        f"Boom {fmt_length(r.boom_length_m, units)}   Radius {fmt_length(r.radius_m, units)}   Rope"
+        f" {fmt_length(crane.rope_length, units)}   Slew {r.start_deg:g} to {r.end_deg:g} deg",
+        f"Gross load {fmt_mass(lift.gross_load_kg, units)} (load {fmt_mass(r.load_kg, units)}, rigging"
+        f" {fmt_mass(r.rigging_kg, units)}, hook block {fmt_mass(crane.hook_mass, units)})",
+    ]
+    slew: list[tuple[str, str, str]] = []
+    warnings: list[str] = []
+    if lift.shaped is not None and lift.unshaped is not None:
+        for label, limits in (("Shaper ON", lift.shaped), ("Shaper OFF", lift.unshaped)):
+            if limits.recommended_deg_s > 0:
+                slew.append((label, f"{limits.joystick_percent} %", speed_text(limits.recommended_deg_s)))
+            else:
+                slew.append((label, "DO NOT SLEW", "no safe speed found"))
+        off = lift.unshaped
+        if 0 < off.recommended_deg_s < lift.drive_max_deg_s:
+            warnings.append(f"Do not slew unshaped above {off.joystick_percent} %"
+                            f" ({speed_text(off.recommended_deg_s)})")
+        elif off.recommended_deg_s <= 0:
+            warnings.append("Do not slew with the shaper OFF")
+    wind = lift.wind
+    warnings.append(f"Stop lifting in wind above {_wind_text(wind.permissible_m_s, units)}")
+    band = lift.rope_band_m
+    if band is not None:
+        warnings.append(f"Shaper set for a {fmt_length(crane.rope_length, units)} rope: re-set it if the rope leaves"
+                        f" {band_text(band, units)}")
+    footer = (f"Checked with crane-advisor {__version__} ({r.engine.value});"
+              f" stability reserve {100 * r.reserve:.0f} % of the static margin, no pad lift-off. The maker's load"
+              " chart and the lift plan govern.")
+    return {"header": header, "permitted": lift.permitted, "slew": slew, "warnings": warnings,
+            "reasons": [text for _, text in lift.reasons], "footer": footer}
+
+
+def render_card(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
+    """The one-page cab card (A5 landscape), in type readable at arm's length.
+
+    Parameters
+    ----------
+    lift : Lift
+        The checked lift.
+    units : UnitSystem
+        Display units.
+    date : datetime.date
+        Printed on the card.
+
+    Returns
+    -------
+    bytes
+        A PDF.
+    """
+    lines = card_lines(lift, units)
+    buffer = io.BytesIO()
+    width, height = landscape(A5)
+    c = Canvas(buffer, pagesize=(width, height), invariant=1, pageCompression=1)
+    c.setTitle(f"Cab card: {lift.crane.name}")
+    c.setAuthor(f"crane-advisor {__version__}")
+    c.setCreator(f"crane-advisor {__version__}")
+    m = 28
+    y = height - m - 4
+    c.setFont(BOLD, 16)
+    header = lines["header"]
+    assert isinstance(header, list)
+    c.drawString(m, y, _fit(c, header[0], BOLD, 16, width - 2 * m - 90))
+    c.setFont(FONT, 10)
+    c.drawRightString(width - m, y, date.isoformat())
+    for text in header[1:]:
+        y -= 16
+        c.setFont(FONT, 12)
+        c.drawString(m, y, _fit(c, text, FONT, 12, width - 2 * m))
+    y -= 12
+    c.setStrokeColor(colors.black)
+    c.setLineWidth(1.5)
+    c.line(m, y, width - m, y)
+    if not lines["permitted"]:
+        y -= 44
+        c.setFillColor(RED)
+        c.setFont(BOLD, 36)
+        c.drawString(m, y, "LIFT NOT PERMITTED")
+        c.setFillColor(colors.black)
+        reasons = lines["reasons"]
+        assert isinstance(reasons, list)
+        for text in reasons:
+            for part in _wrap(c, text, FONT, 12, width - 2 * m):
+                y -= 17
+                c.setFont(FONT, 12)
+                c.drawString(m, y, part)
+    else:
+        y -= 30
+        c.setFont(BOLD, 20)
+        c.drawString(m, y, "SLEW MAX (joystick)")
+        slew = lines["slew"]
+        assert isinstance(slew, list)
+        for label, percent, speed in slew:
+            y -= 46
+            c.setFillColor(colors.black)
+            c.setFont(BOLD, 34)
+            c.drawString(m, y, label)
+            c.setFillColor(GREEN if "ON" in label else (AMBER if percent != "100 %" else GREEN))
+            if percent == "DO NOT SLEW":
+                c.setFillColor(RED)
+            c.drawRightString(m + 370, y, percent)
+            c.setFillColor(colors.black)
+            c.setFont(FONT, 14)
+            c.drawString(m + 385, y + 2, speed)
+        y -= 14
+    c.setLineWidth(1)
+    c.line(m, y - 6, width - m, y - 6)
+    y -= 6
+    warnings = lines["warnings"]
+    assert isinstance(warnings, list)
+    for text in warnings:
+        size = 16 if text.startswith("Do not") else 14
+        font = BOLD if text.startswith("Do not") else FONT
+        for part in _wrap(c, text, font, size, width - 2 * m):
+            y -= size + 6
+            c.setFont(font, size)
+            c.setFillColor(RED if text.startswith("Do not") else colors.black)
+            c.drawString(m, y, part)
+    c.setFillColor(colors.HexColor("#333333"))
+    footer = lines["footer"]
+    assert isinstance(footer, str)
+    fy = m - 6
+    for part in reversed(_wrap(c, footer, FONT, 8, width - 2 * m)):
+        c.setFont(FONT, 8)
+        c.drawString(m, fy, part)
+        fy += 10
+    c.showPage()
+    c.save()
+    return buffer.getvalue()
+
+
+def _fit(c: Canvas, text: str, font: str, size: float, width: float) -> str:
+    """``text`` cut with an ellipsis to fit ``width`` pt."""
+    if c.stringWidth(text, font, size) <= width:
+        return text
+    while text and c.stringWidth(text + "...", font, size) > width:
+        text = text[:-1]
+    return text + "..."
+
+
+def _wrap(c: Canvas, text: str, font: str, size: float, width: float) -> list[str]:
+    """``text`` broken into lines of at most ``width`` pt at word boundaries."""
+    lines: list[str] = []
+    current = ""
+    for word in text.split():
+        trial = f"{current} {word}".strip()
+        if current and c.stringWidth(trial, font, size) > width:
+            lines.append(current)
+            current = word
+        else:
+            current = trial
+    return lines + ([current] if current else [])
+
+
+# ------------------------------------------------------------------------------ the lift plan
+
+
+def _styles() -> dict[str, ParagraphStyle]:
+    body = ParagraphStyle("body", fontName=FONT, fontSize=9.5, leading=12, spaceAfter=4)
+    return {
+        "body": body,
+        "small": ParagraphStyle("small", parent=body, fontSize=8, leading=10),
+        "title": ParagraphStyle("title", parent=body, fontName=BOLD, fontSize=18, leading=22, spaceAfter=4),
+        "h1": ParagraphStyle("h1", parent=body, fontName=BOLD, fontSize=12, leading=15, spaceBefore=8, spaceAfter=4),
+        "verdict_ok": ParagraphStyle("ok", parent=body, fontName=BOLD, fontSize=14, leading=18, textColor=GREEN),
+        "verdict_no": ParagraphStyle("no", parent=body, fontName=BOLD, fontSize=14, leading=18, textColor=RED),
+        "cell": ParagraphStyle("cell", parent=body, fontSize=8.5, leading=10.5, spaceAfter=0),
+        "cellb": ParagraphStyle("cellb", parent=body, fontName=BOLD, fontSize=8.5, leading=10.5, spaceAfter=0),
+    }
+
+
+def _table(rows: list[list[str]], widths: list[float], st: dict[str, ParagraphStyle], header: bool = True) -> Table:
+    data = [[Paragraph(escape(str(v)), st["cellb" if (header and i == 0) or (not header and j == 0) else "cell"])
+             for j, v in enumerate(row)] for i, row in enumerate(rows)]
+    table = Table(data, colWidths=widths, hAlign="LEFT")
+    style = [("GRID", (0, 0), (-1, -1), 0.4, GRID), ("VALIGN", (0, 0), (-1, -1), "TOP"),
+             ("TOPPADDING", (0, 0), (-1, -1), 2), ("BOTTOMPADDING", (0, 0), (-1, -1), 2.5)]
+    shaded = (-1, 0) if header else (0, -1)
+    style.append(("BACKGROUND", (0, 0), shaded, HEADER_FILL))
+    table.setStyle(TableStyle(style))
+    return table
+
+
+def _dynamic_rows(lift: Lift) -> list[list[str]]:
+    off, on = lift.unshaped, lift.shaped
+    assert off is not None and on is not None
+
+    def above(value: float | None, s: SpeedLimits) -> str:
+        return f"none up to {s.scan_limit_deg_s:.1f} deg/s" if value is None else f"{value:.1f} deg/s"
+
+    def at(s: SpeedLimits, name: str, fmt: object) -> str:
+        result = s.at_recommended
+        return "-" if result is None else fmt(getattr(result, name))  # type: ignore[operator]
+
+    rows = [["", "shaper OFF", "shaper ON"]]
+    rows.append(["recommended max (joystick)", *(f"{s.joystick_percent} % = {speed_text(s.recommended_deg_s)}"
+                                                 for s in (off, on))])
+    rows.append(["max speed keeping the reserve", *(("at least " if s.limited else "") + f"{s.max_safe_deg_s:.1f} deg/s"
+                                                    for s in (off, on))])
+    rows.append(["lowest lift-off speed", *(above(s.lift_off_deg_s, s) for s in (off, on))])
+    rows.append(["lowest tip-over speed", *(above(s.tip_over_deg_s, s) for s in (off, on))])
+    rows.append(["peak swing at recommended", *(at(s, "peak_swing_deg", fmt_angle) for s in (off, on))])
+    rows.append(["swing left after the stop", *(at(s, "residual_swing_deg", fmt_angle) for s in (off, on))])
+    rows.append(["slew time", *(at(s, "completion_time_s", lambda v: fmt_seconds(v, 1)) for s in (off, on))])
+    rows.append(["min stability margin", *(at(s, "min_stability_margin", lambda v: fmt_fixed(v, 2))
+                                           for s in (off, on))])
+    rows.append(["slews simulated", *(str(s.simulations) for s in (off, on))])
+    return rows
+
+
+def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
+    """The lift plan (A4 portrait): the lift, the verdict, static and dynamic results with
+    their assumptions, pad loads and mats, wind, the shaper, and a sign-off block.
+
+    Parameters
+    ----------
+    lift : Lift
+        The checked lift.
+    units : UnitSystem
+        Display units.
+    date : datetime.date
+        Printed on the plan.
+
+    Returns
+    -------
+    bytes
+        A PDF.
+    """
+    st = _styles()
+    u = units
+    r, crane = lift.request, lift.crane
+    buffer = io.BytesIO()
+    doc = SimpleDocTemplate(buffer, pagesize=A4, invariant=1, pageCompression=1, leftMargin=40, rightMargin=40,
+                            topMargin=40, bottomMargin=40, title=f"Lift plan: {crane.name}",
+                            author=f"crane-advisor {__version__}", creator=f"crane-advisor {__version__}")
+    full = A4[0] - 80
+    story: list = [Paragraph(escape(f"Lift plan: {crane.name}"), st["title"]),
+                   Paragraph(escape(f"{date.isoformat()} | crane-advisor {__version__} | engine {r.engine.value}"
+                                    f" | units {u.name}"), st["small"])]
+    if lift.permitted:
+        story.append(Paragraph("LIFT PERMITTED", st["verdict_ok"]))
+    else:
+        story.append(Paragraph("LIFT NOT PERMITTED", st["verdict_no"]))
+        for _, text in lift.reasons:
+            story.append(Paragraph(escape(f"- {text}"), st["body"]))
+
+    story.append(Paragraph("1. The lift", st["h1"]))
+    rated = lift.cell.rated_load_kg
+    rows = [
+        ["crane", crane.name + (f", configuration {crane.configuration_name}" if crane.configuration_name else "")],
+        ["boom, radius", f"{fmt_length(r.boom_length_m, u)}, {fmt_length(r.radius_m, u)}"],
+        ["rope (tip sheave to load centre)", fmt_length(crane.rope_length, u)],
+        ["slew sector", f"{r.start_deg:g} to {r.end_deg:g} deg (0 = boom over the front)"],
+        ["load + rigging + hook block", f"{fmt_mass(r.load_kg, u)} + {fmt_mass(r.rigging_kg, u)} +"
+         f" {fmt_mass(crane.hook_mass, u)} = {fmt_mass(lift.gross_load_kg, u)} gross"],
+        ["rated load here (this rope)", "not rated: " + (lift.cell.note or "") if rated is None
+         else f"{fmt_mass(rated, u)}, limited by {lift.cell.limit.name.lower() if lift.cell.limit else '-'}"],
+        ["utilisation", "-" if lift.utilisation is None else f"{100 * lift.utilisation:.0f} % of the rated load"],
+    ]
+    story.append(_table(rows, [170, full - 170], st, header=False))
+
+    story.append(Paragraph("2. Outrigger pads and ground", st["h1"]))
+    pad_rows = [["pad", f"x, y ({u.length_unit})", "largest reaction", "at slew angle", "smallest", "under mat",
+                 "ground"]]
+    for i, pad in enumerate(lift.pads, 1):
+        pad_rows.append([str(i), f"{u.length(pad.x_m):.2f}, {u.length(pad.y_m):.2f}", force_text(pad.reaction_n, u),
+                         fmt_angle(pad.slew_angle_deg, 0), force_text(pad.min_reaction_n, u),
+                         pressure_text(pad.pressure_pa, u),
+                         "-" if pad.ok is None else ("ok" if pad.ok else "TOO HIGH")])
+    story.append(_table(pad_rows, [30, 80, 85, 70, 70, 80, full - 415], st))
+    ground = []
+    if r.mat is not None:
+        ground.append(f"mats {fmt_length(r.mat.width_m, u)} x {fmt_length(r.mat.length_m, u)} under each pad")
+    if r.soil is not None:
+        soil = r.soil.description or "as given"
+        ground.append(f"ground allows {pressure_text(r.soil.allowable_pa, u)} ({soil})")
+    if lift.needed_mat_area_m2 is not None:
+        ground.append(f"mat area needed: {fmt_number(lift.needed_mat_area_m2 * u.length(1.0) ** 2, u.length_unit)}^2"
+                      " per pad")
+    story.append(Paragraph(escape("; ".join(ground) or "no mats or ground given: pressures not checked"),
+                           st["body"]))
+
+    story.append(Paragraph("3. Wind", st["h1"]))
+    w = lift.wind
+    wind_rows = [
+        ["wind given", "still air (none given)" if w.speed_m_s is None else f"{w.speed_m_s:g} m/s"],
+        ["load's wind area", f"{w.projected_area_m2 * u.length(1.0) ** 2:.3g} {u.length_unit}^2 projected"
+         f" x c_w {r.drag_coefficient:g} = {w.resistance_area_m2 * u.length(1.0) ** 2:.3g} {u.length_unit}^2"
+         + (" (the chart's 1.2 m^2/t assumed)" if w.area_assumed else "")],
+        ["permissible wind for this load", f"{_wind_text(w.permissible_m_s, u)} = chart {w.chart_wind_speed_m_s:g} m/s"
+         " x sqrt(1.2 m^2/t x gross load / wind area), at most the chart's"],
+        ["force on the load", f"{force_text(w.force_n, u)} (1/2 rho v^2 c_w A, EN 13000's air density), in the"
+         " checks above and below, radially outward"],
+        ["verdict", "-" if w.ok is None else ("ok" if w.ok else "ABOVE the permissible wind")],
+    ]
+    story.append(_table(wind_rows, [170, full - 170], st, header=False))
+
+    if lift.unshaped is not None and lift.shaped is not None:
+        story.append(KeepTogether([
+            Paragraph("4. Slew speed", st["h1"]),
+            _table(_dynamic_rows(lift), [170, (full - 170) / 2, (full - 170) / 2], st),
+            Paragraph(escape(
+                f"Drive max {speed_text(lift.drive_max_deg_s)}. Recommended = the highest speed up to the drive max"
+                f" with every scanned speed up to it keeping the stability margin at or above {100 * r.reserve:.0f} %"
+                " of the static margin and no pad lifting off (the slew also has to reach its target). Lift-off and"
+                " tip-over speeds are for information: they are the model's failure events, not limits to work"
+                " to."), st["small"]),
+        ]))
+    sh = lift.shaper
+    band = lift.rope_band_m
+    shaper_rows = [
+        ["shaper", f"{sh.name.upper()}, set for the {fmt_length(crane.rope_length, u)} rope: swing frequency"
+         f" {sh.omega_n:.3f} rad/s ({sh.omega_n / (2 * math.pi):.3f} Hz), {sh.duration:.2f} s long"],
+        ["impulses", ", ".join(f"{a:.3f} at {t:.3f} s" for a, t in zip(sh.amplitudes, sh.times))],
+        ["rope band", "-" if band is None else f"{band_text(band, u)}: residual swing"
+         f" within {100 * lift.band.level:.0f} % of unshaped; re-set the shaper outside it"],
+    ]
+    story.append(Paragraph("5. Shaper", st["h1"]))
+    story.append(_table(shaper_rows, [170, full - 170], st, header=False))
+
+    heading = Paragraph("6. Assumptions and notes", st["h1"])
+    assumptions = [
+        "Static: the crane at rest with the load hanging at the radius; rigid carrier on equal-stiffness pads, a pad"
+        " that would pull is re-solved as lifted; the wind force acts at the boom tip, radially outward.",
+        "Dynamic: slews of the sector simulated (rigid crane on its pads, load on a rigid massless rope, no damping);"
+        " the stability margin is the ground reaction's distance to the nearest tipping line over its value at rest"
+        " without wind.",
+        "Ground pressures are uniform under rigid mats; soil classes are presumed values (BS 8004): a geotechnical"
+        " assessment of the site governs.",
+        "The manufacturer's load chart, the crane's LMI and the site's lift plan govern; this check does not"
+        " replace them.",
+        *lift.notes,
+    ]
+    items = [Paragraph(escape(f"- {text}"), st["small"]) for text in assumptions]
+    story += [KeepTogether([heading, items[0]]), *items[1:]]
+    story.append(Spacer(1, 10))
+    sign = [["role", "name", "signature", "date"]] + [[role, "", "", ""] for role in
+                                                       ("Lift planner", "Lift supervisor", "Crane operator")]
+    sign_table = _table(sign, [110, 150, 150, full - 410], st)
+    sign_table.setStyle(TableStyle([("BOTTOMPADDING", (0, 1), (-1, -1), 18)]))
+    story.append(KeepTogether([Paragraph("7. Sign-off", st["h1"]), sign_table]))
+    doc.build(story)
+    return buffer.getvalue()
