@@ -15,21 +15,25 @@ import re
 from dataclasses import dataclass
 
 from .errors import InputError
-from .units import to_unit
+from .formatting import Units, UnitSystem, fmt_number
+from .units import FT, LBF, to_unit
 
-__all__ = ["SOIL_CLASSES", "Soil", "Mat", "parse_soil", "parse_mat", "needed_mat_area"]
+__all__ = ["SOIL_CLASSES", "Soil", "Mat", "parse_soil", "parse_mat", "needed_mat_area", "fmt_pressure", "fmt_area"]
 
 #: Presumed allowable bearing pressure by soil class, Pa (module docstring).
 SOIL_CLASSES: dict[str, tuple[float, str]] = {
-    "soft-clay": (37.5e3, "soft clays and silts (BS 8004: < 75 kPa)"),
-    "firm-clay": (75e3, "firm clay (BS 8004: 75-150 kPa)"),
-    "stiff-clay": (150e3, "stiff clay (BS 8004: 150-300 kPa)"),
-    "hard-clay": (300e3, "very stiff boulder clay and hard clay (BS 8004: 300-600 kPa)"),
-    "loose-sand": (50e3, "loose sand (BS 8004: < 100 kPa)"),
-    "compact-sand": (300e3, "compact sand (BS 8004: > 300 kPa)"),
-    "loose-gravel": (100e3, "loose gravel (BS 8004: < 200 kPa)"),
-    "medium-gravel": (200e3, "medium dense gravel (BS 8004: 200-600 kPa)"),
-    "dense-gravel": (600e3, "dense gravel, dense sand and gravel (BS 8004: > 600 kPa)"),
+    # name: (Pa, description); BS 8004:1986 Table 1 ranges: soft clay < 75 kPa, firm 75-150,
+    # stiff 150-300, hard 300-600; loose sand < 100, compact > 300; loose gravel < 200,
+    # medium dense 200-600, dense > 600
+    "soft-clay": (37.5e3, "soft clays and silts, half the BS 8004 bound"),
+    "firm-clay": (75e3, "firm clay, lower end of the BS 8004 range"),
+    "stiff-clay": (150e3, "stiff clay, lower end of the BS 8004 range"),
+    "hard-clay": (300e3, "very stiff boulder clay and hard clay, lower end of the BS 8004 range"),
+    "loose-sand": (50e3, "loose sand, half the BS 8004 bound"),
+    "compact-sand": (300e3, "compact sand, the BS 8004 bound"),
+    "loose-gravel": (100e3, "loose gravel, half the BS 8004 bound"),
+    "medium-gravel": (200e3, "medium dense gravel, lower end of the BS 8004 range"),
+    "dense-gravel": (600e3, "dense gravel, dense sand and gravel, the BS 8004 bound"),
 }
 
 
@@ -174,3 +178,53 @@ def needed_mat_area(reaction_n: float, soil: Soil) -> float:
     2.0
     """
     return reaction_n / soil.allowable_pa
+
+
+def fmt_pressure(pa: float | None, units: UnitSystem) -> str:
+    """A ground pressure for people: kPa (SI) or lbf/ft^2 (imperial), 3 significant digits.
+
+    Parameters
+    ----------
+    pa : float or None
+        Pa.
+    units : UnitSystem
+        Display units.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> fmt_pressure(150e3, UnitSystem("si")), fmt_pressure(47.880259, UnitSystem("imperial"))
+    ('150 kPa', '1.00 lbf/ft^2')
+    """
+    if pa is None:
+        return "-"
+    if units.name == Units.IMPERIAL.value:
+        return fmt_number(pa * FT**2 / LBF, "lbf/ft^2")
+    return fmt_number(pa / 1e3, "kPa")
+
+
+def fmt_area(m2: float | None, units: UnitSystem) -> str:
+    """An area for people: m^2 or ft^2, 3 significant digits.
+
+    Parameters
+    ----------
+    m2 : float or None
+        m^2.
+    units : UnitSystem
+        Display units.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> fmt_area(2.787, UnitSystem("si")), fmt_area(2.787, UnitSystem("imperial"))
+    ('2.79 m^2', '30.0 ft^2')
+    """
+    if m2 is None:
+        return "-"
+    return fmt_number(m2 * units.length(1.0) ** 2, f"{units.length_unit}^2")

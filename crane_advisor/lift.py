@@ -40,7 +40,8 @@ from .engines import Engine, open_simulator
 from .envelope import EnvelopeSettings
 from .envelope.scan import round_speed, scan_budget, scan_max_safe_speed
 from .errors import InputError
-from .ground import Mat, Soil, needed_mat_area
+from .formatting import UnitSystem, fmt_length, fmt_mass
+from .ground import Mat, Soil, fmt_area, fmt_pressure, needed_mat_area
 from .shapers import Band, Shaper, ShaperType, default_params, design
 from .slewing import SlewCase, SlewResult
 from .stability import pad_reactions
@@ -53,6 +54,7 @@ __all__ = [
     "SECTOR_STEP_DEG",
     "LiftRequest",
     "Reason",
+    "Finding",
     "PadLoad",
     "WindCheck",
     "SpeedLimits",
@@ -151,6 +153,63 @@ class Reason(StrEnum):
 
 
 @dataclass(frozen=True)
+class Finding:
+    """One reason against the lift, with its numbers (SI) so that it can be said in any units.
+
+    Attributes
+    ----------
+    code : Reason
+    values : dict
+        The numbers of the message (kg, m, Pa, m^2, m/s, deg), and for
+        ``NOT_RATED`` / ``NOT_SIMULATED`` the cause in words.
+    """
+
+    code: Reason
+    values: dict[str, Any]
+
+    def text(self, units: UnitSystem | None = None) -> str:
+        """The reason in words, numbers in ``units`` (default SI).
+
+        Parameters
+        ----------
+        units : UnitSystem, optional
+            Display units.
+
+        Returns
+        -------
+        str
+
+        Examples
+        --------
+        >>> Finding(Reason.ABOVE_CHART, {"gross_kg": 14450.0, "rated_kg": 13763.0, "radius_m": 18.0}).text()
+        'gross load 14,450 kg is 105 % of the rated 13,763 kg at 18 m'
+        """
+        u = units or UnitSystem()
+        v = self.values
+        if self.code is Reason.NOT_RATED:
+            return (f"the chart has no rating at {fmt_length(v['radius_m'], u)} on the {fmt_length(v['boom_m'], u)}"
+                    f" boom with this rope: {v['note']}")
+        if self.code is Reason.ABOVE_CHART:
+            return (f"gross load {fmt_mass(v['gross_kg'], u)} is {100 * v['gross_kg'] / v['rated_kg']:.0f} % of the"
+                    f" rated {fmt_mass(v['rated_kg'], u)} at {fmt_length(v['radius_m'], u)}")
+        if self.code is Reason.TIPS_AT_REST:
+            return (f"with {fmt_mass(v['gross_kg'], u)}{' and the wind' if v['wind'] else ''} the crane tips at rest"
+                    f" at slew angle {v['slew_angle_deg']:g} deg: no pad loads hold it")
+        if self.code is Reason.WIND:
+            return (f"wind {v['speed_m_s']:g} m/s is above the {math.floor(10 * v['permissible_m_s'] + 1e-9) / 10:.1f}"
+                    f" m/s permitted for this load ({fmt_area(v['resistance_area_m2'], u)} of wind resistance area)")
+        if self.code is Reason.GROUND:
+            pads = v["pads"]
+            return (f"pad{'s' if len(pads) > 1 else ''} {', '.join(map(str, pads))}: up to"
+                    f" {fmt_pressure(v['pressure_pa'], u)} under the mat, the ground allows"
+                    f" {fmt_pressure(v['allowable_pa'], u)}; mats of at least {fmt_area(v['needed_m2'], u)} are"
+                    " needed")
+        if self.code is Reason.NO_SAFE_SPEED:
+            return f"no scanned slew speed keeps the {v['reserve']:.0%} stability reserve, shaped or unshaped"
+        return f"the slew cannot be simulated: {v['error']}"
+
+
+@dataclass(frozen=True)
 class PadLoad:
     """One outrigger pad's largest reaction over the sector.
 
@@ -163,7 +222,9 @@ class PadLoad:
     slew_angle_deg : float
         Slew angle where it occurs, deg.
     min_reaction_n : float
-        Smallest reaction over the sector, N (0: the pad lifts off at rest).
+        Smallest reaction over the sector, N (0: the carrier stands on the other pads).
+    min_slew_angle_deg : float
+        Slew angle where it occurs, deg.
     pressure_pa : float or None
         Under its mat, Pa (None without a mat).
     ok : bool or None
@@ -175,6 +236,7 @@ class PadLoad:
     reaction_n: float
     slew_angle_deg: float
     min_reaction_n: float
+    min_slew_angle_deg: float
     pressure_pa: float | None = None
     ok: bool | None = None
 
@@ -296,8 +358,8 @@ class Lift:
         The shaper for this rope.
     band : Band
         Its insensitivity band.
-    reasons : list of (Reason, str)
-        Why the lift is not permitted, each in words; empty when it is.
+    reasons : list of Finding
+        Why the lift is not permitted; empty when it is.
     notes : list of str
         What was not checked, and assumptions the reader must know.
     """
@@ -314,7 +376,7 @@ class Lift:
     shaped: SpeedLimits | None
     shaper: Shaper
     band: Band
-    reasons: list[tuple[Reason, str]]
+    reasons: list[Finding]
     notes: list[str]
 
     @property
@@ -340,7 +402,7 @@ class Lift:
         band = self.rope_band_m
         return {
             "permitted": self.permitted,
-            "reasons": [{"code": code.value, "message": text} for code, text in self.reasons],
+            "reasons": [{"code": f.code.value, "message": f.text(), **f.values} for f in self.reasons],
             "notes": list(self.notes),
             "crane": self.crane.name,
             "configuration": self.crane.configuration_name,
@@ -537,22 +599,22 @@ def check_lift(crane: Crane, request: LiftRequest, progress: Callable[[int, int]
     crane.pose(length, request.radius_m)  # a clear error for a radius out of reach
     gross = request.load_kg + request.rigging_kg + crane.hook_mass
     cell = chart_cell(crane, length, request.radius_m)
-    reasons: list[tuple[Reason, str]] = []
+    reasons: list[Finding] = []
     notes: list[str] = []
     utilisation = None
     if cell.rated_load_kg is None:
-        reasons.append((Reason.NOT_RATED, f"the chart has no rating at {request.radius_m:g} m on the {length:g} m"
-                        f" boom with this rope: {cell.note}"))
+        reasons.append(Finding(Reason.NOT_RATED, {"radius_m": request.radius_m, "boom_m": length,
+                                                  "note": cell.note}))
     else:
         utilisation = gross / cell.rated_load_kg
         if gross > cell.rated_load_kg * (1 + 1e-9):
-            reasons.append((Reason.ABOVE_CHART, f"gross load {gross:,.0f} kg is {100 * utilisation:.0f} % of the"
-                            f" rated {cell.rated_load_kg:,.0f} kg at {request.radius_m:g} m"))
+            reasons.append(Finding(Reason.ABOVE_CHART, {"gross_kg": gross, "rated_kg": cell.rated_load_kg,
+                                                        "radius_m": request.radius_m}))
 
     wind = _wind_check(crane, request, gross)
     if wind.ok is False:
-        reasons.append((Reason.WIND, f"wind {wind.speed_m_s:g} m/s is above the {wind.permissible_m_s:.1f} m/s"
-                        f" permitted for this load ({wind.resistance_area_m2:.3g} m^2 of wind resistance area)"))
+        reasons.append(Finding(Reason.WIND, {"speed_m_s": wind.speed_m_s, "permissible_m_s": wind.permissible_m_s,
+                                             "resistance_area_m2": wind.resistance_area_m2}))
     if request.wind_m_s is None:
         notes.append("no wind speed given: the check is for still air; the wind limit applies on site")
     if wind.area_assumed:
@@ -561,8 +623,8 @@ def check_lift(crane: Crane, request: LiftRequest, progress: Callable[[int, int]
 
     pads, tips_at = _pad_loads(crane, request, length, gross, wind.force_n)
     if tips_at is not None:
-        reasons.append((Reason.TIPS_AT_REST, f"with {gross:,.0f} kg{' and the wind' if wind.force_n else ''} the"
-                        f" crane tips at rest at slew angle {tips_at:g} deg: no pad loads hold it"))
+        reasons.append(Finding(Reason.TIPS_AT_REST, {"gross_kg": gross, "wind": wind.force_n > 0,
+                                                     "slew_angle_deg": tips_at}))
     needed = None
     if request.soil is not None and pads:
         needed = needed_mat_area(max(p.reaction_n for p in pads), request.soil)
@@ -574,18 +636,19 @@ def check_lift(crane: Crane, request: LiftRequest, progress: Callable[[int, int]
     if over:
         worst = max(p.pressure_pa or 0.0 for p in pads)
         assert request.soil is not None and needed is not None
-        reasons.append((Reason.GROUND, f"pad{'s' if len(over) > 1 else ''} {', '.join(map(str, over))}: up to"
-                        f" {worst / 1e3:.0f} kPa under the mat, the ground allows {request.soil.allowable_pa / 1e3:.0f}"
-                        f" kPa; mats of at least {needed:.2f} m^2 are needed"))
-    if any(p.min_reaction_n <= 0 for p in pads):
-        notes.append("a pad carries no load at rest somewhere in the sector (the carrier stands on the others)")
+        reasons.append(Finding(Reason.GROUND, {"pads": over, "pressure_pa": worst,
+                                               "allowable_pa": request.soil.allowable_pa, "needed_m2": needed}))
+    for i, p in enumerate(pads, 1):
+        if p.min_reaction_n <= 0:
+            notes.append(f"pad {i} carries no load at rest at slew angle {p.min_slew_angle_deg:g} deg: the rigid"
+                         " carrier stands on the other pads there")
 
     omega = natural_frequency(crane.rope_length, crane.gravity)
     shaper = design(request.shaper, omega, 0.0, **dict(request.shaper_params))
     band = shaper.insensitivity(INSENSITIVITY_LEVEL)
 
     unshaped = shaped = None
-    if any(code in (Reason.NOT_RATED, Reason.ABOVE_CHART, Reason.TIPS_AT_REST) for code, _ in reasons):
+    if any(f.code in (Reason.NOT_RATED, Reason.ABOVE_CHART, Reason.TIPS_AT_REST) for f in reasons):
         notes.append("dynamic check not run: the lift is not within the chart")
     else:
         settings = settings or EnvelopeSettings()
@@ -601,12 +664,11 @@ def check_lift(crane: Crane, request: LiftRequest, progress: Callable[[int, int]
                     for kind in (CommandKind.UNSHAPED, CommandKind.SHAPED)
                 )
         except InputError as error:
-            reasons.append((Reason.NOT_SIMULATED, f"the slew cannot be simulated: {error}"))
+            reasons.append(Finding(Reason.NOT_SIMULATED, {"error": str(error)}))
         counter.finish()
         if shaped is not None and unshaped is not None and max(shaped.recommended_deg_s,
                                                                unshaped.recommended_deg_s) <= 0:
-            reasons.append((Reason.NO_SAFE_SPEED, f"no scanned slew speed keeps the {request.reserve:.0%} stability"
-                            " reserve, shaped or unshaped"))
+            reasons.append(Finding(Reason.NO_SAFE_SPEED, {"reserve": request.reserve}))
     return Lift(request=request, crane=crane, cell=cell, gross_load_kg=gross, utilisation=utilisation, pads=pads,
                 needed_mat_area_m2=needed, wind=wind, unshaped=unshaped, shaped=shaped, shaper=shaper, band=band,
                 reasons=reasons, notes=notes)
@@ -639,8 +701,9 @@ def _pad_loads(crane: Crane, request: LiftRequest, length: float, gross: float,
         reaction = float(reactions[k, i])
         pressure = None if request.mat is None else request.mat.pressure(reaction)
         ok = None if pressure is None or request.soil is None else pressure <= request.soil.allowable_pa
-        pads.append(PadLoad(float(x), float(y), reaction, float(angles[k]), float(reactions[:, i].min()), pressure,
-                            ok))
+        low = int(np.argmin(reactions[:, i]))
+        pads.append(PadLoad(float(x), float(y), reaction, float(angles[k]), float(reactions[low, i]),
+                            float(angles[low]), pressure, ok))
     return pads, None
 
 
@@ -681,7 +744,7 @@ def _speed_limits(crane: Crane, case: SlewCase, simulator: Any, reserve: float, 
     tip_v, _, no_tip = scan_max_safe_speed(run, lambda r: not r.tipped, drive_max, settings)
     lift_off = None if no_lift else min(s for s, r in memo.items() if s > lift_v and lifted(r))
     tip_over = None if no_tip else min(s for s, r in memo.items() if s > tip_v and r.tipped)
-    recommended = round_speed(min(safe_v, drive_max))
+    recommended = drive_max if safe_v >= drive_max else safe_v
     at = None
     if recommended > 0:
         at = run(recommended)

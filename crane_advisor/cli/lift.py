@@ -145,8 +145,9 @@ def _check(crane: "Crane", request: "LiftRequest") -> "Lift":
 def _print_lift(result: "Lift", u: "UnitSystem") -> None:
     from rich.table import Table
 
-    from ..formatting import fmt_angle, fmt_fixed, fmt_length, fmt_mass, fmt_number, fmt_seconds
-    from ..report.lift_pages import band_text, force_text, pressure_text, speed_text
+    from ..formatting import fmt_angle, fmt_fixed, fmt_length, fmt_mass, fmt_seconds
+    from ..ground import fmt_area, fmt_pressure
+    from ..report.lift_pages import band_text, force_text, speed_text
 
     out = console()
     r = result.request
@@ -159,8 +160,8 @@ def _print_lift(result: "Lift", u: "UnitSystem") -> None:
         out.print("LIFT PERMITTED", style="bold green", markup=False)
     else:
         out.print("LIFT NOT PERMITTED", style="bold red", markup=False)
-        for _, text in result.reasons:
-            out.print(f"  - {text}", markup=False, highlight=False)
+        for finding in result.reasons:
+            out.print(f"  - {finding.text(u)}", markup=False, highlight=False)
 
     static = Table(title="Static", show_header=False)
     rated = result.cell.rated_load_kg
@@ -170,12 +171,12 @@ def _print_lift(result: "Lift", u: "UnitSystem") -> None:
                    else f"{fmt_mass(rated, u)} ({result.cell.limit.value if result.cell.limit else ''})")
     static.add_row("utilisation", "-" if result.utilisation is None else f"{100 * result.utilisation:.0f} %")
     w = result.wind
-    static.add_row("wind", f"{'still air' if w.speed_m_s is None else f'{w.speed_m_s:.1f} m/s'}; permitted for this"
-                   f" load {w.permissible_m_s:.1f} m/s (chart {w.chart_wind_speed_m_s:g} m/s); force on the load"
+    allowed = math.floor(10 * w.permissible_m_s + 1e-9) / 10
+    static.add_row("wind", f"{'still air' if w.speed_m_s is None else f'{w.speed_m_s:g} m/s'}; permitted for this"
+                   f" load {allowed:.1f} m/s (chart {w.chart_wind_speed_m_s:g} m/s); force on the load"
                    f" {force_text(w.force_n, u)}")
     if result.needed_mat_area_m2 is not None:
-        static.add_row("mat area needed", f"{fmt_number(u.length(1.0) ** 2 * result.needed_mat_area_m2, u.length_unit)}^2"
-                       " per pad")
+        static.add_row("mat area needed", f"{fmt_area(result.needed_mat_area_m2, u)} per pad")
     out.print(static)
 
     pads = Table(title=f"Outrigger pads: the largest reaction over {r.start_deg:g} -> {r.end_deg:g} deg"
@@ -185,7 +186,7 @@ def _print_lift(result: "Lift", u: "UnitSystem") -> None:
         pads.add_column(col, justify="right")
     for i, p in enumerate(result.pads, 1):
         pads.add_row(str(i), f"{u.length(p.x_m):.2f}", f"{u.length(p.y_m):.2f}", force_text(p.reaction_n, u),
-                     fmt_angle(p.slew_angle_deg, 0), pressure_text(p.pressure_pa, u),
+                     fmt_angle(p.slew_angle_deg, 0), fmt_pressure(p.pressure_pa, u),
                      "-" if p.ok is None else ("ok" if p.ok else "TOO HIGH"))
     out.print(pads)
 

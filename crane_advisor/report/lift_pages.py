@@ -31,10 +31,11 @@ from ..formatting import (
     fmt_number,
     fmt_seconds,
 )
+from ..ground import fmt_area, fmt_pressure
 from ..lift import Lift, SpeedLimits
-from ..units import FT, LBF, rpm_from_deg_s
+from ..units import rpm_from_deg_s
 
-__all__ = ["render_card", "render_plan", "card_lines", "speed_text", "pressure_text", "force_text", "band_text"]
+__all__ = ["render_card", "render_plan", "card_lines", "speed_text", "force_text", "band_text"]
 
 FONT, BOLD = "Helvetica", "Helvetica-Bold"
 GREEN, RED, AMBER = colors.HexColor("#1a7f37"), colors.HexColor("#c62828"), colors.HexColor("#b26a00")
@@ -64,34 +65,6 @@ def speed_text(deg_s: float) -> str:
     return f"{down:.1f} deg/s, {rpm:.2f} rpm"
 
 
-def pressure_text(pa: float | None, units: UnitSystem) -> str:
-    """A ground pressure: kPa (SI) or lbf/ft^2 (imperial), 3 significant digits.
-
-    Parameters
-    ----------
-    pa : float or None
-        Pa.
-    units : UnitSystem
-        Display units.
-
-    Returns
-    -------
-    str
-
-    Examples
-    --------
-    >>> pressure_text(150e3, UnitSystem("si")), pressure_text(47.880259, UnitSystem("imperial"))
-    ('150 kPa', '1.00 lbf/ft^2')
-    """
-    from ..formatting import fmt_number
-
-    if pa is None:
-        return "-"
-    if units.name == Units.IMPERIAL.value:
-        return fmt_number(pa * FT**2 / LBF, "lbf/ft^2")
-    return fmt_number(pa / 1e3, "kPa")
-
-
 def force_text(n: float, units: UnitSystem) -> str:
     """A force: N below 10 kN, else kN (SI); lbf (imperial); 3 significant digits.
 
@@ -111,8 +84,6 @@ def force_text(n: float, units: UnitSystem) -> str:
     >>> force_text(27.04, UnitSystem("si")), force_text(152_300.0, UnitSystem("si"))
     ('27.0 N', '152 kN')
     """
-    from ..formatting import fmt_number
-
     if units.name == Units.SI.value and abs(n) < 1e4:
         return fmt_number(n, "N")
     return fmt_force(n, units)
@@ -170,9 +141,9 @@ def card_lines(lift: Lift, units: UnitSystem) -> dict[str, object]:
         text, speed text)), ``warnings`` (list of str), ``reasons`` (list of str), ``footer`` (str).
     """
     r, crane = lift.request, lift.crane
-    config = f" - {crane.configuration_name}" if crane.configuration_name else ""
     header = [
-        f"{crane.name}{config}",
+        crane.name,
+        *([f"Configuration: {crane.configuration_name}"] if crane.configuration_name else []),
         f"Boom {fmt_length(r.boom_length_m, units)}   Radius {fmt_length(r.radius_m, units)}   Rope"
         f" {fmt_length(crane.rope_length, units)}   Slew {r.start_deg:g} to {r.end_deg:g} deg",
         f"Gross load {fmt_mass(lift.gross_load_kg, units)} (load {fmt_mass(r.load_kg, units)}, rigging"
@@ -187,12 +158,14 @@ def card_lines(lift: Lift, units: UnitSystem) -> dict[str, object]:
             else:
                 slew.append((label, "DO NOT SLEW", "no safe speed found"))
         off = lift.unshaped
-        if 0 < off.recommended_deg_s < lift.drive_max_deg_s:
+        if 0 < off.recommended_deg_s and off.joystick_percent < 100:
             warnings.append(f"Do not slew unshaped above {off.joystick_percent} %"
                             f" ({speed_text(off.recommended_deg_s)})")
         elif off.recommended_deg_s <= 0:
             warnings.append("Do not slew with the shaper OFF")
     wind = lift.wind
+    if not lift.permitted:
+        warnings = ["Do not make this lift: re-plan it (see the lift plan)"]
     warnings.append(f"Stop lifting in wind above {_wind_text(wind.permissible_m_s, units)}")
     band = lift.rope_band_m
     if band is not None:
@@ -202,7 +175,7 @@ def card_lines(lift: Lift, units: UnitSystem) -> dict[str, object]:
               f" stability reserve {100 * r.reserve:.0f} % of the static margin, no pad lift-off. The maker's load"
               " chart and the lift plan govern.")
     return {"header": header, "permitted": lift.permitted, "slew": slew, "warnings": warnings,
-            "reasons": [text for _, text in lift.reasons], "footer": footer}
+            "reasons": [f.text(units) for f in lift.reasons], "footer": footer}
 
 
 def render_card(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
@@ -415,7 +388,8 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
         story.append(Paragraph("LIFT PERMITTED", st["verdict_ok"]))
     else:
         story.append(Paragraph("LIFT NOT PERMITTED", st["verdict_no"]))
-        for _, text in lift.reasons:
+        for finding in lift.reasons:
+            text = finding.text(u)
             story.append(Paragraph(escape(f"- {text}"), st["body"]))
 
     story.append(Paragraph("1. The lift", st["h1"]))
@@ -439,7 +413,7 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
     for i, pad in enumerate(lift.pads, 1):
         pad_rows.append([str(i), f"{u.length(pad.x_m):.2f}, {u.length(pad.y_m):.2f}", force_text(pad.reaction_n, u),
                          fmt_angle(pad.slew_angle_deg, 0), force_text(pad.min_reaction_n, u),
-                         pressure_text(pad.pressure_pa, u),
+                         fmt_pressure(pad.pressure_pa, u),
                          "-" if pad.ok is None else ("ok" if pad.ok else "TOO HIGH")])
     story.append(_table(pad_rows, [30, 80, 85, 70, 70, 80, full - 415], st))
     ground = []
@@ -447,10 +421,9 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
         ground.append(f"mats {fmt_length(r.mat.width_m, u)} x {fmt_length(r.mat.length_m, u)} under each pad")
     if r.soil is not None:
         soil = r.soil.description or "as given"
-        ground.append(f"ground allows {pressure_text(r.soil.allowable_pa, u)} ({soil})")
+        ground.append(f"ground allows {fmt_pressure(r.soil.allowable_pa, u)} ({soil})")
     if lift.needed_mat_area_m2 is not None:
-        ground.append(f"mat area needed: {fmt_number(lift.needed_mat_area_m2 * u.length(1.0) ** 2, u.length_unit)}^2"
-                      " per pad")
+        ground.append(f"mat area needed: {fmt_area(lift.needed_mat_area_m2, u)} per pad")
     story.append(Paragraph(escape("; ".join(ground) or "no mats or ground given: pressures not checked"),
                            st["body"]))
 
@@ -458,8 +431,8 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
     w = lift.wind
     wind_rows = [
         ["wind given", "still air (none given)" if w.speed_m_s is None else f"{w.speed_m_s:g} m/s"],
-        ["load's wind area", f"{w.projected_area_m2 * u.length(1.0) ** 2:.3g} {u.length_unit}^2 projected"
-         f" x c_w {r.drag_coefficient:g} = {w.resistance_area_m2 * u.length(1.0) ** 2:.3g} {u.length_unit}^2"
+        ["load's wind area", f"{fmt_area(w.projected_area_m2, u)} projected"
+         f" x c_w {r.drag_coefficient:g} = {fmt_area(w.resistance_area_m2, u)}"
          + (" (the chart's 1.2 m^2/t assumed)" if w.area_assumed else "")],
         ["permissible wind for this load", f"{_wind_text(w.permissible_m_s, u)} = chart {w.chart_wind_speed_m_s:g} m/s"
          " x sqrt(1.2 m^2/t x gross load / wind area), at most the chart's"],
