@@ -75,6 +75,8 @@ class Drive:
         Slewing inertia beyond the point masses (turntable, reflected drive), kg m^2.
     working_range_deg : (float, float)
         Slew angles the chart covers, deg.
+    max_acceleration_deg_s2 : float or None
+        The slew controls' ramp, deg/s^2 (None: the torque limit alone).
 
     ``inertia_kg_m2`` is the spec's ``slew.inertia`` plus, with a counterweight, the
     counterweight's and superstructure's inertia about their common centre of mass
@@ -86,6 +88,7 @@ class Drive:
     max_torque_n_m: float
     inertia_kg_m2: float
     working_range_deg: tuple[float, float]
+    max_acceleration_deg_s2: float | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -149,7 +152,7 @@ class Crane:
         spacing = float(np.min(np.linalg.norm(np.roll(pads, -1, axis=0) - pads, axis=1)))
         pad_radius = spec.carrier.pad_radius if spec.carrier.pad_radius is not None else 0.01 * spacing
         extra = spec.slew.inertia + _counterweight_spread(spec, configuration)
-        drive = Drive(spec.slew.max_speed, spec.slew.max_torque, extra, working_range)
+        drive = Drive(spec.slew.max_speed, spec.slew.max_torque, extra, working_range, spec.slew.acceleration)
         ix, iy, iz = (float(x) for x in inertia)
         return cls(spec, polygon, drive, (ix, iy, iz), float(pad_radius), configuration)
 

@@ -36,7 +36,7 @@ from .advisory import INSENSITIVITY_LEVEL
 from .chart import ChartCell, chart_cell
 from .commands import CommandKind
 from .crane import Crane
-from .engines import Engine, open_simulator
+from .engines import Engine, open_simulator, run_refined
 from .envelope import EnvelopeSettings
 from .envelope.scan import round_speed, scan_budget, scan_max_safe_speed
 from .errors import InputError
@@ -466,7 +466,8 @@ def _ground_ok(pads: list[PadLoad]) -> bool | None:
 
 def keeps_reserve(result: SlewResult, reserve: float) -> bool:
     """The advice criterion: the slew reached its target, no pad lifted off, the crane did
-    not tip, and the stability margin stayed at or above ``reserve``.
+    not tip, the stability margin stayed at or above ``reserve``, and the verdict does not
+    depend on the time step (not ``unresolved``).
 
     Parameters
     ----------
@@ -479,7 +480,7 @@ def keeps_reserve(result: SlewResult, reserve: float) -> bool:
     -------
     bool
     """
-    return (result.reached_target and not result.tipped and result.lift_off_time_s is None
+    return (result.reached_target and not result.tipped and not result.unresolved and result.lift_off_time_s is None
             and result.min_stability_margin >= reserve)
 
 
@@ -732,7 +733,7 @@ def _speed_limits(crane: Crane, case: SlewCase, simulator: Any, reserve: float, 
     def run(speed: float) -> SlewResult:
         speed = round_speed(speed)
         if speed not in memo:
-            memo[speed] = simulator.run(crane, case.with_(speed_deg_s=speed))
+            memo[speed] = run_refined(simulator, crane, case.with_(speed_deg_s=speed), thresholds=(0.0, reserve))
             counter.step()
         return memo[speed]
 

@@ -223,7 +223,8 @@ class SlewModel:
     equivalent_inertia : float
         J_eq = slewing body + load at the radius, kg m^2.
     eta : float
-        tau_max / J_eq, rad/s^2 (seed eq. 6).
+        The drive's max acceleration, rad/s^2: tau_max / J_eq (seed eq. 6), or the slew
+        controls' ramp where that is lower.
     dt : float
         Time step, s.
     settle_time : float
@@ -243,6 +244,12 @@ class SlewModel:
     dt: float
     settle_time: float
     wind_force: float = 0.0
+
+    @property
+    def ramp(self) -> float:
+        """The slew controls' ramp, rad/s^2 (``inf``: the torque limit alone)."""
+        a = self.crane.drive.max_acceleration_deg_s2
+        return math.inf if a is None else math.radians(a)
 
     @property
     def wind_deflection(self) -> float:
@@ -318,6 +325,8 @@ def slew_model(crane: Crane, case: SlewCase) -> SlewModel:
     j_eq = j_rigid + load * case.radius_m**2
     omega_n = natural_frequency(rope, crane.gravity)
     eta = crane.drive.max_torque_n_m / j_eq
+    if crane.drive.max_acceleration_deg_s2 is not None:
+        eta = min(eta, math.radians(crane.drive.max_acceleration_deg_s2))
     rise = math.radians(crane.drive.max_speed_deg_s) / eta
     scales = TimeScales.of(rope, crane.gravity, drive_rise_s=rise, rocking_s=crane.rocking_time_s)
     dt = check_time_step(case.time_step_s or crane.simulation.time_step, scales)
@@ -349,7 +358,9 @@ def _least_duration(case: SlewCase) -> float:
 
 def build_command(case: SlewCase, model: SlewModel) -> SlewCommand:
     """The slew-rate reference of ``case`` on the dt grid of ``model``: unshaped step, shaped
-    rest-to-rest (its eta from ``model``), or the case's profile."""
+    rest-to-rest (its eta from ``model``), or the case's profile. A drive with a ramp
+    (``slew.acceleration``) follows it at most that fast: the engines limit each step's
+    target rate to the current rate +- ramp x dt (:attr:`SlewModel.ramp`)."""
     angle = math.radians(case.end_deg - case.start_deg)
     direction = math.copysign(1.0, angle)
     speed = math.radians(case.speed_deg_s)
@@ -441,6 +452,7 @@ class SlewResult:
     peak_pad_reaction_n: float | None  # rigid-carrier estimate at the least stable standing instant
     peak_drive_torque_n_m: float
     peak_slew_rate_deg_s: float
+    peak_slew_acceleration_deg_s2: float  # largest |change of slew rate| / time between recorded samples
     final_slew_angle_deg: float
     target_slew_angle_deg: float  # where the command ends
     reached_target: bool  # not tipped, and came within TARGET_TOL_DEG of the target
@@ -452,7 +464,10 @@ class SlewResult:
     rope_length_m: float
     omega_n_rad_s: float
     eta_rad_s2: float
+    time_step_s: float  # the physics step the result was computed with
     trace: Trace | None = field(default=None, repr=False)
+    refined: bool = False  # near its threshold at the case's step: this is the re-run at a finer step
+    unresolved: bool = False  # near its threshold, and the finer re-run was impossible: no verdict
 
     def to_dict(self) -> dict:
         """Plain data for JSON: the metrics and the case's main fields."""
@@ -542,6 +557,7 @@ def summarize(trace: Trace, command: SlewCommand, model: SlewModel, case: SlewCa
         peak_pad_reaction_n=peak_reaction,
         peak_drive_torque_n_m=float(np.abs(trace.drive_torque).max()),
         peak_slew_rate_deg_s=math.degrees(peak_rate),
+        peak_slew_acceleration_deg_s2=_peak_acceleration(trace),
         final_slew_angle_deg=final,
         target_slew_angle_deg=target,
         reached_target=tip_index is None and _reached(trace, case.start_deg, target),
@@ -553,8 +569,17 @@ def summarize(trace: Trace, command: SlewCommand, model: SlewModel, case: SlewCa
         rope_length_m=model.rope_length,
         omega_n_rad_s=model.omega_n,
         eta_rad_s2=model.eta,
+        time_step_s=model.dt,
         trace=trace if keep_trace else None,
     )
+
+
+def _peak_acceleration(trace: Trace) -> float:
+    """Largest |slew acceleration| of ``trace``, deg/s^2, between its recorded samples
+    (from rest at t = 0, when the slew starts)."""
+    rates = np.concatenate([[0.0], trace.slew_rate])
+    times = np.concatenate([[0.0], trace.time])
+    return float(np.degrees(np.max(np.abs(np.diff(rates)) / np.diff(times))))
 
 
 def _reached(trace: Trace, start_deg: float, target_deg: float) -> bool:

@@ -69,6 +69,7 @@ from .spec_fields import (  # noqa: F401 - the bounds are documented here too
     Mass,
     MassOrZero,
     Section,
+    SlewAcceleration,
     SpeedDegS,
     Torque,
     WindSpeed,
@@ -239,6 +240,9 @@ class Slew(Section):
     working_range: tuple[AngleDeg, AngleDeg] = Field(
         default=(0.0, 360.0), description="deg, (from, to) slew angles the chart covers"
     )
+    acceleration: SlewAcceleration | None = Field(
+        default=None, description="deg/s^2, the slew controls' ramp (None: the torque limit alone)"
+    )
 
     @model_validator(mode="after")
     def _range(self) -> "Slew":
@@ -384,7 +388,8 @@ def spec_digest(spec: CraneSpec) -> str:
     """SHA-256 of the validated spec's canonical JSON: equal for equal cranes.
 
     The optional rigging fields (counterweight, configurations, boom strength, stability
-    rule, chart wind speed) enter only when given, so a spec without them keeps the digest it always had.
+    rule, chart wind speed, slew acceleration) enter only when given, so a spec without
+    them keeps the digest it always had.
 
     Parameters
     ----------
@@ -403,6 +408,8 @@ def spec_digest(spec: CraneSpec) -> str:
         exclude["configurations"] = True
     if not spec.boom.strength:
         exclude["boom"] = {"strength"}
+    if spec.slew.acceleration is None:
+        exclude["slew"] = {"acceleration"}
     limits = set()
     if spec.limits.stability_rule is DEFAULT_RULE:
         limits.add("stability_rule")

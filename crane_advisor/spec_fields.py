@@ -96,6 +96,8 @@ Torque = Annotated[float, _quantity("N*m"), FINITE, AfterValidator(positive), TO
 Inertia = Annotated[float, _quantity("kg*m**2"), FINITE, AfterValidator(non_negative), INERTIA_RANGE]
 Acceleration = Annotated[float, _quantity("m/s**2"), FINITE, AfterValidator(positive), GRAVITY_RANGE]
 Duration = Annotated[float, _quantity("s"), FINITE, AfterValidator(positive), DURATION_RANGE]
+SlewAcceleration = Annotated[float, _quantity("deg/s**2"), FINITE, AfterValidator(positive),
+                             _within(0.0, 3600.0, "deg/s^2", "ten turns per second squared")]
 WindSpeed = Annotated[float, _quantity("m/s"), FINITE, AfterValidator(positive), WIND_RANGE]
 Fraction = Annotated[float, FINITE]
 ONE_OR_LIST = BeforeValidator(lambda v: v if isinstance(v, list) else [v])

@@ -16,6 +16,23 @@ LAB = SPECS / "lab-crane.yaml"
 FULL = SPECS / "at-60t.yaml"
 
 
+def _engines() -> list:
+    """Every engine as a pytest parameter; MuJoCo (an optional extra, installed by `make
+    test`) is skipped, visibly, where it is not installed."""
+    import importlib.util
+
+    from crane_advisor.engines import Engine
+
+    missing = importlib.util.find_spec("mujoco") is None
+    return [pytest.param(e, id=e.value, marks=pytest.mark.skipif(
+        e is Engine.MUJOCO and missing, reason="mujoco is not installed: pip install crane-advisor[mujoco]"))
+        for e in Engine]
+
+
+#: ``@pytest.mark.parametrize("engine", ENGINES)``: all engines.
+ENGINES = _engines()
+
+
 def spec_data(path: Path = LAB) -> dict:
     """The shipped spec as a plain mapping, to modify in a test."""
     return copy.deepcopy(yaml.safe_load(path.read_text()))

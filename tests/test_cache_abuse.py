@@ -25,7 +25,7 @@ SETTINGS = EnvelopeSettings(engine="pendulum", boom_lengths_m=(0.9144,), scan_st
                             scan_limit=1.0)
 DB = "simulations.sqlite"
 GOOD = SimRecord(tipped=False, reached_target=True, min_stability_margin=0.5, peak_swing_deg=1.25,
-                 completion_time_s=3.0, residual_swing_deg=None)
+                 completion_time_s=3.0, residual_swing_deg=None, refined=False, unresolved=False)
 
 
 @pytest.fixture(scope="module")
@@ -323,7 +323,7 @@ def test_a_record_round_trips_exactly_even_when_not_finite(tmp_path):
     cache = ResultCache(tmp_path)
     cache.prepare()
     odd = SimRecord(tipped=True, reached_target=False, min_stability_margin=float("-inf"), peak_swing_deg=0.1 + 0.2,
-                    completion_time_s=float("inf"), residual_swing_deg=None)
+                    completion_time_s=float("inf"), residual_swing_deg=None, refined=True, unresolved=False)
     cache.put("k", odd)
     back = cache.get("k")
     assert back is not None and back.model_dump_json() == odd.model_dump_json()

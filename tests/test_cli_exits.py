@@ -180,11 +180,14 @@ def test_shaper_compare_with_every_shaper_failing_exits_2(cli, monkeypatch):
 def test_simulate_time_step_and_angles_take_units(cli, files):
     trace = files / "trace.csv"
     code, out, err = cli("simulate", files / "s.yaml", "--radius", "0.7", "--engine", "pendulum", "--dt", "1 ms",
-                         "--from", "1.5707963 rad", "--to", "3.1415927 rad", "--trace", trace)
+                         "--from", "1.5707963 rad", "--to", "3.1415927 rad", "--trace", trace, "--json")
     assert code == 0, err
-    assert "slew 90 -> 180 deg" in out
+    data = json.loads(out)
+    assert (data["start_deg"], data["end_deg"]) == (pytest.approx(90.0), pytest.approx(180.0))
+    # a verdict near its threshold is re-run at a quarter of the step, and says so
+    assert data["time_step_s"] == pytest.approx(1e-3 / (4 if data["refined"] else 1))
     times = [float(r["time_s"]) for r in csv.DictReader(io.StringIO(trace.read_text()))]
-    assert times[2] - times[1] == pytest.approx(1e-3)
+    assert times[2] - times[1] == pytest.approx(data["time_step_s"])
     for option, value, words in [("--dt", "1 m", "--dt:"), ("--dt", "0 s", "--dt: must be a positive"),
                                  ("--from", "3 kg", "--from:"), ("--to", "fast", "--to:")]:
         code, _, err = cli("simulate", files / "s.yaml", "--radius", "0.7", "--engine", "pendulum", option, value)

@@ -7,17 +7,17 @@ from __future__ import annotations
 import pytest
 
 from crane_advisor import Crane, load_spec
-from crane_advisor.engines import Engine, simulate
+from crane_advisor.engines import simulate
 from crane_advisor.slewing import SlewCase
 
-from .conftest import LAB
+from .conftest import ENGINES, LAB
 
 SPEC = load_spec(LAB)
 EXPERIMENT = SlewCase(0.9144, 0.7, 0.5, SPEC.slew.max_speed, start_deg=90, end_deg=180)
 SHAPED_SPEED = 1.5 * SPEC.slew.max_speed  # 45 deg/s
 
 
-@pytest.mark.parametrize("engine", list(Engine), ids=[e.value for e in Engine])
+@pytest.mark.parametrize("engine", ENGINES)
 def test_unshaped_tips_and_faster_shaped_does_not(engine):
     assert SPEC.hoist.rope_length == 0.5715
     unshaped = simulate(Crane.from_spec(SPEC), EXPERIMENT.with_(command="unshaped"), engine)

@@ -16,7 +16,7 @@ from crane_advisor.errors import InputError, SimulationError
 from crane_advisor.numerics import MAX_TIME_STEP_S, STEPS_PER_SWING, TimeScales, check_steps, check_time_step
 from crane_advisor.slewing import SlewCase, build_command, slew_model, summarize
 
-from .conftest import LAB
+from .conftest import ENGINES, LAB
 
 CRANE = Crane.from_spec(load_spec(LAB))
 EXPERIMENT = SlewCase(0.9144, 0.7, 0.5, 30.1)
@@ -67,7 +67,7 @@ def test_a_nan_is_an_error_not_a_verdict():
         summarize(trace, build_command(EXPERIMENT, model), model, EXPERIMENT, "pendulum", None, False)
 
 
-@pytest.mark.parametrize("engine", list(Engine), ids=[e.value for e in Engine])
+@pytest.mark.parametrize("engine", ENGINES)
 def test_a_slew_that_stops_short_of_its_target_says_so(engine):
     # 150 deg/s: the command ends when the commanded angle reaches 180 deg, but the drive
     # (2 N m) cannot follow: the boom is still accelerating when the joystick is released
@@ -80,17 +80,18 @@ def test_a_slew_that_stops_short_of_its_target_says_so(engine):
     assert done.final_slew_angle_deg == pytest.approx(180.0, abs=0.5)
 
 
-@pytest.mark.parametrize("engine", list(Engine), ids=[e.value for e in Engine])
+@pytest.mark.parametrize("engine", ENGINES)
 def test_the_largest_allowed_step_keeps_the_paper_verdicts(engine):
     """The bound is not too loose: at 10 ms (the lab crane's bound at R = 0.7 m, 2.4 x the
     default step) the seed experiment keeps both verdicts, its peak swing within 1 % and
-    the shaped margin within 0.01 of the 1/240 s run."""
+    the shaped margin within 0.01 of the 1/240 s run (both without the refinement of
+    verdicts near their threshold, which would re-run them at a quarter of the step)."""
     assert slew_model(CRANE, EXPERIMENT.with_(time_step_s=0.01)).dt == 0.01  # allowed
     with pytest.raises(InputError):
         slew_model(CRANE, EXPERIMENT.with_(time_step_s=0.0101))  # just past the bound
     for case in (EXPERIMENT, EXPERIMENT.with_(command="shaped", speed_deg_s=45.15)):
-        fine = simulate(CRANE, case, engine)
-        coarse = simulate(CRANE, case.with_(time_step_s=0.01), engine)
+        fine = simulate(CRANE, case, engine, refine=False)
+        coarse = simulate(CRANE, case.with_(time_step_s=0.01), engine, refine=False)
         assert coarse.tipped == fine.tipped
         assert coarse.peak_swing_deg == pytest.approx(fine.peak_swing_deg, rel=0.01)
         if not fine.tipped:

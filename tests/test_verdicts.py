@@ -15,7 +15,7 @@ from crane_advisor import Crane, load_spec
 from crane_advisor.engines import Engine, simulate
 from crane_advisor.slewing import TIP_TILT_DEG, SlewCase
 
-from .conftest import LAB
+from .conftest import ENGINES, LAB
 
 CRANE = Crane.from_spec(load_spec(LAB))
 
@@ -35,7 +35,7 @@ def test_past_the_tilt_threshold_is_a_tip_over():
     assert result.lift_off_time_s < result.tip_time_s
 
 
-@pytest.mark.parametrize("engine", list(Engine), ids=[e.value for e in Engine])
+@pytest.mark.parametrize("engine", ENGINES)
 def test_a_close_approach_is_not_a_lift_off(engine):
     # 0.5 kg at 20 deg/s: the centre of pressure comes within about 0.65 mm of the rear line
     result = simulate(CRANE, SlewCase(0.9144, 0.7, 0.5, 20.0), engine)

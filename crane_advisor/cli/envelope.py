@@ -36,7 +36,7 @@ if TYPE_CHECKING:
 
 __all__ = ["envelope", "report"]
 
-EngineOpt = Annotated[Engine, typer.Option("--engine", help="pybullet (the answer) or pendulum (fast first pass).")]
+EngineOpt = Annotated[Engine, typer.Option("--engine", help="pybullet (the answer), pendulum (fast first pass) or mujoco (a check on the answer; optional extra).")]
 #: The files ``--plots`` writes per figure.
 PLOT_SUFFIXES = (".png", ".pdf")
 BoomLengthsOpt = Annotated[

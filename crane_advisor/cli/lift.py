@@ -34,7 +34,7 @@ __all__ = ["lift", "NOT_PERMITTED_EXIT"]
 #: Exit code of a lift that is not permitted (2 is bad input).
 NOT_PERMITTED_EXIT = 3
 
-EngineOpt = Annotated[Engine, typer.Option("--engine", help="pybullet (the answer) or pendulum (fast first pass).")]
+EngineOpt = Annotated[Engine, typer.Option("--engine", help="pybullet (the answer), pendulum (fast first pass) or mujoco (a check on the answer; optional extra).")]
 
 
 def lift(

@@ -21,13 +21,14 @@ from .options import (
     optional_quantity,
     print_json,
     quantity,
+    warning,
     written,
 )
 
 __all__ = ["simulate"]
 
 EngineOpt = Annotated[
-    Engine, typer.Option("--engine", help="pybullet (whole crane on its pads) or pendulum (fast reduced-order model).")
+    Engine, typer.Option("--engine", help="pybullet (whole crane on its pads), pendulum (fast reduced-order model) or mujoco (whole crane, a second build; optional extra).")
 ]
 
 
@@ -93,6 +94,10 @@ def simulate(
     )
     commands = [CommandKind.UNSHAPED, CommandKind.SHAPED] if compare else [command]
     results = [run(crane, case.with_(command=c), engine, keep_trace=True, gui=gui) for c in commands]
+    for r in results:
+        if r.unresolved:
+            warning(f"{r.case['command']}: the verdict is near its threshold and could not be re-run at a finer"
+                    " step (too many steps): no verdict; shorten the slew or give a smaller --dt")
     if trace is not None:
         with output_errors(trace, "--trace"):
             write_atomic(trace, traces_csv(results))
@@ -143,4 +148,6 @@ def _metrics(tip_tilt_deg: float) -> list:
         ("peak_drive_torque_n_m", "peak drive torque", lambda v: fmt_number(v, "N m")),
         ("peak_slew_rate_deg_s", "peak slew rate", lambda v: f"{v:.2f} deg/s"),
         ("final_slew_angle_deg", "final slew angle", lambda v: f"{v:.2f} deg"),
+        ("time_step_s", "time step (refined: near a threshold, re-run at 1/4)", lambda v: f"{1000 * v:.4g} ms"),
+        ("refined", "refined", lambda v: "yes" if v else "no"),
     ]

@@ -1,14 +1,25 @@
 """Simulation engines behind one registry: ``simulate(crane, case, engine)``.
 
-Two independent models of the same slew (see their modules):
+Three independent models of the same slew (see their modules):
 
 * :mod:`.bullet` (``Engine.PYBULLET``, the answer): the whole crane as a free PyBullet
   multibody on its outrigger pads;
 * :mod:`.pendulum` (``Engine.PENDULUM``, a fast second model): a nonlinear spherical
-  pendulum on the moving boom tip with a quasi-static ground reaction.
+  pendulum on the moving boom tip with a quasi-static ground reaction;
+* :mod:`.mujoco` (``Engine.MUJOCO``, a check on the answer): the whole crane as a free
+  MuJoCo multibody on its outrigger pads, built separately (optional: ``pip install
+  crane-advisor[mujoco]``; without it ``--engine mujoco`` is an InputError saying so).
 
 Engine modules are imported only when used, so the reduced-order engine and every
-light command run where pybullet cannot be imported.
+light command run where pybullet cannot be imported, and everything but the MuJoCo
+engine runs without mujoco.
+
+**Verdicts near their threshold are refined** (:func:`run_refined`): a slew whose
+stability margin came within :data:`REFINE_MARGIN` of a verdict's threshold (0 for
+lift-off and tip-over; the advice's reserve for a lift) is simulated again at
+1/:data:`REFINE_FACTOR` of its time step, and that answer is kept (``refined``). One that
+cannot be (the finer run would exceed the step budget) is ``unresolved``: no verdict,
+never safe.
 """
 
 from __future__ import annotations
@@ -22,7 +33,18 @@ if TYPE_CHECKING:
     from ..crane import Crane
     from ..slewing import SlewCase, SlewResult
 
-__all__ = ["Engine", "Simulator", "open_simulator", "simulate"]
+__all__ = ["Engine", "Simulator", "REFINE_MARGIN", "REFINE_FACTOR", "near_threshold", "open_simulator", "run_refined",
+           "simulate"]
+
+#: Stability-margin band around a verdict's threshold in which the verdict is re-run at a
+#: finer step. On 96 lab-crane slews (two booms, five radii, 0.3-1.5 x the drive max,
+#: unshaped and shaped) going from 1/240 s to 1/960 s changed the PyBullet minimum margin
+#: by at most 0.13 (95th percentile 0.018; the reduced-order engine: 0.013), and the only
+#: verdict that changed (a lift-off) had a margin of 0.05 at the coarse step: 0.15 covers
+#: the largest change seen.
+REFINE_MARGIN = 0.15
+#: The refined run's step is the case's step divided by this.
+REFINE_FACTOR = 4
 
 
 class Engine(StrEnum):
@@ -30,6 +52,7 @@ class Engine(StrEnum):
 
     PYBULLET = "pybullet"
     PENDULUM = "pendulum"
+    MUJOCO = "mujoco"
 
     @property
     def description(self) -> str:
@@ -40,8 +63,9 @@ class Engine(StrEnum):
 _TITLES = {
     Engine.PYBULLET: "PyBullet: the whole crane on its outrigger pads",
     Engine.PENDULUM: "pendulum: reduced-order model (rigid crane, spherical pendulum load)",
+    Engine.MUJOCO: "MuJoCo: the whole crane on its outrigger pads (a second rigid-body engine)",
 }
-_MODULES = {Engine.PYBULLET: "bullet", Engine.PENDULUM: "pendulum"}
+_MODULES = {Engine.PYBULLET: "bullet", Engine.PENDULUM: "pendulum", Engine.MUJOCO: "mujoco"}
 
 
 class Simulator(Protocol):
@@ -81,8 +105,69 @@ def open_simulator(engine: Engine | str, gui: bool = False) -> Simulator:
     return simulator
 
 
+def near_threshold(result: "SlewResult", thresholds: tuple[float, ...] = (0.0,),
+                   band: float = REFINE_MARGIN) -> bool:
+    """Whether ``result``'s minimum stability margin lies within ``band`` of a threshold
+    (or below the lowest one: a lift-off or tip-over decided by the step).
+
+    Parameters
+    ----------
+    result : SlewResult
+        One simulated slew.
+    thresholds : tuple of float
+        Margins at which a verdict changes (0: lift-off and tip-over; a lift's reserve).
+    band : float
+        Half-width of the band.
+
+    Returns
+    -------
+    bool
+    """
+    margin = result.min_stability_margin
+    return margin < min(thresholds) + band or any(abs(margin - t) < band for t in thresholds)
+
+
+def run_refined(simulator: Simulator, crane: "Crane", case: "SlewCase", keep_trace: bool = False,
+                thresholds: tuple[float, ...] = (0.0,)) -> "SlewResult":
+    """Simulate ``case``, and again at 1/:data:`REFINE_FACTOR` of the step when the verdict
+    is near a threshold (:func:`near_threshold`); the finer answer is kept.
+
+    Parameters
+    ----------
+    simulator : Simulator
+        An open engine.
+    crane : Crane
+        The crane, built once from its spec.
+    case : SlewCase
+        The slew.
+    keep_trace : bool
+        Keep the time histories.
+    thresholds : tuple of float
+        Stability margins at which the caller's verdict changes.
+
+    Returns
+    -------
+    SlewResult
+        ``refined`` when re-run; ``unresolved`` when the re-run was impossible (it would
+        exceed the step budget or the smallest step): then it has no verdict.
+    """
+    from ..errors import InputError
+
+    result = simulator.run(crane, case, keep_trace)
+    if not near_threshold(result, thresholds):
+        return result
+    fine = case.with_(time_step_s=result.time_step_s / REFINE_FACTOR)
+    try:
+        refined = simulator.run(crane, fine, keep_trace)
+    except InputError:
+        result.unresolved = True
+        return result
+    refined.refined = True
+    return refined
+
+
 def simulate(crane: "Crane", case: "SlewCase", engine: Engine | str = Engine.PYBULLET,
-             keep_trace: bool = False, gui: bool = False) -> "SlewResult":
+             keep_trace: bool = False, gui: bool = False, refine: bool = True) -> "SlewResult":
     """Simulate one slew with ``engine``.
 
     Parameters
@@ -97,6 +182,8 @@ def simulate(crane: "Crane", case: "SlewCase", engine: Engine | str = Engine.PYB
         Keep every time history in the result (``result.trace``).
     gui : bool
         Show PyBullet's GUI.
+    refine : bool
+        Re-run a verdict near its threshold at a finer step (:func:`run_refined`).
 
     Returns
     -------
@@ -112,4 +199,6 @@ def simulate(crane: "Crane", case: "SlewCase", engine: Engine | str = Engine.PYB
     True
     """
     with open_simulator(engine, gui=gui) as simulator:
+        if refine:
+            return run_refined(simulator, crane, case, keep_trace)
         return simulator.run(crane, case, keep_trace)

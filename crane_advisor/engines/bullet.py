@@ -14,7 +14,9 @@ wind force on the payload is applied every step (``applyExternalForce`` at its c
 mass). The
 slew drive is PyBullet's VELOCITY_CONTROL with ``force = slew.max_torque``: a
 velocity constraint whose impulse per step is capped at tau_max dt, i.e. a
-torque-limited speed controller as the seed paper uses.
+torque-limited speed controller as the seed paper uses. With a ramp
+(``slew.acceleration``) each step's target moves ramp x dt at most, from the last
+target and from the current rate.
 """
 
 from __future__ import annotations
@@ -64,7 +66,7 @@ pb = _import_pybullet()
 SETTLE_S = 0.25  # s on the pads before the slew starts, drive holding
 PAD_FRICTION = 1.0
 PAYLOAD_RADIUS_FRACTION = 0.01  # payload sphere radius / rope: 4e-5 relative period shift
-SAMPLES_PER_PERIOD = 64  # recorded samples per swing period (every step with keep_trace)
+SAMPLES_PER_PERIOD = 64  # recorded samples per swing period
 
 
 class BulletWorld:
@@ -194,15 +196,26 @@ class BulletWorld:
         n_command = len(command.rate)
         n_total = n_command + int(math.ceil(model.settle_time / model.dt))
         rates = command.rate.tolist() + [0.0] * (n_total - n_command)
-        every = 1 if keep_trace else record_interval(model)
+        every = record_interval(model)
         rec = np.empty((n_total // every + 1, 12))
         tip_cos = math.cos(math.radians(TIP_TILT_DEG))
         tip_index = None
         last = 0.0
         ground = self.ground
         n = 0
+        fz = fx = fy = 0.0
+        steps = 0
+        ramp_step = model.ramp * model.dt
+        ramped = math.isfinite(ramp_step)
         for k in range(n_total):
             rate = rates[k]
+            if ramped:
+                # the controls' ramp: ramp x dt per step from the last target, and never more
+                # than that from the current rate (a drive that fell behind does not catch up
+                # faster); the servo lands within 0.02 deg/s of each target
+                now = pb.getJointState(body, 0, physicsClientId=c)[1]
+                rate = last + min(max(rate - last, -ramp_step), ramp_step)
+                rate = min(max(rate, now - ramp_step), now + ramp_step)
             if rate != last:
                 pb.setJointMotorControl2(body, 0, pb.VELOCITY_CONTROL, targetVelocity=rate, force=torque,
                                          physicsClientId=c)
@@ -210,23 +223,27 @@ class BulletWorld:
             if wind:
                 self.push(wind)
             pb.stepSimulation(physicsClientId=c)
-            if (k + 1) % every and k + 1 < n_total:
-                continue
-            angle, speed, _, applied = pb.getJointState(body, 0, physicsClientId=c)
-            payload = pb.getLinkState(body, 1, physicsClientId=c)
-            _, (qx, qy, _, _) = pb.getBasePositionAndOrientation(body, physicsClientId=c)
-            fz = fx = fy = 0.0
+            # the ground reaction of every step, averaged over the sample interval: the contact
+            # solver's single-step spikes (up to 0.19 in margin on the lab crane) average out
             for contact in pb.getContactPoints(body, ground, -1, -1, physicsClientId=c):
                 force = contact[9]
                 if force > 0.0 and contact[8] <= 0.0:
                     fz += force
                     fx += force * contact[6][0]
                     fy += force * contact[6][1]
+            steps += 1
+            if (k + 1) % every and k + 1 < n_total:
+                continue
+            angle, speed, _, applied = pb.getJointState(body, 0, physicsClientId=c)
+            payload = pb.getLinkState(body, 1, physicsClientId=c)
+            _, (qx, qy, _, _) = pb.getBasePositionAndOrientation(body, physicsClientId=c)
             load_pos, tip_pos = payload[0], payload[4]
             rec[n] = (
                 k + 1, angle, speed, applied, load_pos[0] - tip_pos[0], load_pos[1] - tip_pos[1],
-                load_pos[2] - tip_pos[2], qx, qy, fz, fx, fy,
+                load_pos[2] - tip_pos[2], qx, qy, fz / steps, fx / steps, fy / steps,
             )
+            fz = fx = fy = 0.0
+            steps = 0
             n += 1
             if tip_index is None and 1.0 - 2.0 * (qx * qx + qy * qy) < tip_cos:
                 tip_index = n - 1
@@ -238,8 +255,10 @@ class BulletWorld:
 
 
 def record_interval(model: SlewModel) -> int:
-    """Steps between recorded samples: at least SAMPLES_PER_PERIOD per swing period
-    (peak swing and margin minima resolved to 1 - cos(pi / 64) = 0.12 %)."""
+    """Steps between recorded samples, with or without a kept trace: at least
+    SAMPLES_PER_PERIOD per swing period (peak swing and margin minima resolved to
+    1 - cos(pi / 64) = 0.12 %). The ground reaction of a sample is the mean over its
+    interval."""
     period = 2 * math.pi / model.omega_n
     return max(1, int(period / (SAMPLES_PER_PERIOD * model.dt)))
 

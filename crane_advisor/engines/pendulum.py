@@ -10,9 +10,10 @@ needs more than ``tau_max``), so the two engines are comparable case by case.
 
 Physics, per step dt:
 
-* drive: tau = clip(J (w_ref - w)/dt - tau_rope, -tau_max, tau_max),
-  alpha'' = (tau + tau_rope)/J, with J the slewing inertia without the load and
-  tau_rope the z-moment of the rope tension at the tip.
+* drive: tau = clip(J (w_tgt - w)/dt - tau_rope, -tau_max, tau_max),
+  alpha'' = (tau + tau_rope)/J, with J the slewing inertia without the load,
+  tau_rope the z-moment of the rope tension at the tip, and w_tgt the reference
+  w_ref limited to w +- a dt by the slew controls' ramp a (``slew.acceleration``).
 * load (Cartesian, r = p - q the rope vector, |r| = l): p'' = g + f - lambda r/(m l),
   lambda = (m/l)(r . (g + f - q'') + |r'|^2) (rope tension, N), with f = F_w/m e_r the
   wind's acceleration (radially outward along the boom), RK4 with the tip q(t)
@@ -106,7 +107,7 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
         rates, model.dt, math.radians(case.start_deg), pose.radius, pose.tip_z, model.rope_length,
         model.load, crane.gravity, model.slew_inertia, crane.drive.max_torque_n_m, crane.polygon.normals,
         crane.polygon.offsets, masses, points, crane.tipping_inertia(), product_xz, math.radians(TIP_TILT_DEG),
-        case.stop_on_tip, model.wind_force / model.load, out,
+        case.stop_on_tip, model.wind_force / model.load, model.ramp * model.dt, out,
     )
     trace = _trace(out[:n], model)
     return summarize(trace, command, model, case, "pendulum", tip_index if tip_index >= 0 else None, keep_trace)
@@ -129,7 +130,8 @@ def _rigid_parts(model: SlewModel) -> tuple[np.ndarray, np.ndarray]:
 def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, height: float, rope: float,
                load: float, g: float, inertia: float, tau_max: float, normals: np.ndarray, offsets: np.ndarray,
                masses: np.ndarray, points: np.ndarray, own_inertia: np.ndarray, product_xz: float,
-               tip_tilt: float, stop_on_tip: bool, wind: float, out: np.ndarray) -> tuple[int, int]:
+               tip_tilt: float, stop_on_tip: bool, wind: float, ramp_step: float,
+               out: np.ndarray) -> tuple[int, int]:
     n_total = rates.shape[0]
     n_edges = offsets.shape[0]
     alpha = alpha0
@@ -159,7 +161,8 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
                              + wx * wx + wy * wy + wz * wz)
         fx, fy = lam * rx / rope, lam * ry / rope
         tau_rope = qx * fy - qy * fx
-        needed = inertia * (rates[k] - omega) / dt - tau_rope
+        target = omega + min(max(rates[k] - omega, -ramp_step), ramp_step)  # the controls' ramp
+        needed = inertia * (target - omega) / dt - tau_rope
         tau = min(max(needed, -tau_max), tau_max)
         acc = (tau + tau_rope) / inertia
 

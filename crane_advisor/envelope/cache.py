@@ -66,6 +66,8 @@ class SimRecord(BaseModel):
     peak_swing_deg: float
     completion_time_s: float | None
     residual_swing_deg: float | None
+    refined: bool
+    unresolved: bool
 
 
 def result_modules(package: Path = _PACKAGE) -> list[str]:
@@ -90,7 +92,7 @@ def code_version(package: Path = _PACKAGE) -> str:
     for name in result_modules(package):
         digest.update(name.encode())
         digest.update((package / name).read_bytes())
-    for library in ("numpy", "scipy", "numba", "pybullet"):
+    for library in ("numpy", "scipy", "numba", "pybullet", "mujoco"):  # mujoco: the optional engine
         try:
             digest.update(f"{library}={version(library)}".encode())
         except PackageNotFoundError:

@@ -32,7 +32,7 @@ from typing import Any
 from ..chart import Unrated, chart_cell
 from ..commands import CommandKind
 from ..crane import Crane, clears_ground
-from ..engines import Engine, Simulator, open_simulator
+from ..engines import Engine, Simulator, open_simulator, run_refined
 from ..errors import InputError
 from ..slewing import SlewCase, slew_model
 from ..spec import CraneSpec
@@ -122,7 +122,8 @@ class _Worker:
         if record is None:
             if self._simulator is None:
                 self._simulator = open_simulator(self.engine)
-            record, source = SimRecord.model_validate(self._simulator.run(self.crane, case).to_dict()), "run"
+            result = run_refined(self._simulator, self.crane, case)
+            record, source = SimRecord.model_validate(result.to_dict()), "run"
             self.cache.put(key, record)
         if self.memo is not None:
             self.memo[key] = record
@@ -181,8 +182,9 @@ def _watch_parent(parent: int, poll_s: float) -> None:
 
 def _safe(record: SimRecord) -> bool:
     """The envelope's verdict: a slew is safe when the crane did not tip and the slew
-    reached its target (one that stopped short did not finish, and is never safe)."""
-    return not record.tipped and record.reached_target
+    reached its target (one that stopped short did not finish, and is never safe), with a
+    verdict that does not depend on the time step (an unresolved one is never safe)."""
+    return not record.tipped and record.reached_target and not record.unresolved
 
 
 @dataclass(frozen=True)

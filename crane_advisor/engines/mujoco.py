@@ -1,0 +1,401 @@
+"""MuJoCo engine: the whole crane as a free multibody on its outrigger pads, a third
+model written separately from the PyBullet one to check it.
+
+Built from the spec for each case (an MJCF text, no files): the carrier is a free body
+whose only geoms are one small sphere per outrigger pad, resting on a ground plane, so
+it stands on point contacts at the pad centres and can really lift off and tip; the
+slewing body (superstructure + boom at the case's elevation, the mass, CoM and inertia
+tensor of :func:`.bullet.slewing_body_inertia`) is a child body on a hinge about z; the
+load is a point-like body (a sphere's inertia, radius 1 % of the rope) on a ball joint
+at the boom tip, the rope being the massless rigid link between them. No joint, body or
+actuator damping anywhere (MuJoCo has none by default and none is set); semi-implicit
+Euler at the spec's time step, as PyBullet.
+
+Contacts (the settings that make pad reactions right; MuJoCo's contacts are soft, its
+reference acceleration ``-b v - k r`` on the penetration r, with ``b = 2 / tc`` and
+``k = 1 / (tc zeta)^2``, blended with the free motion by the impedance d):
+
+* ``solimp = (0.9999, 0.9999, ...)``: a constant impedance d close to 1. At rest a pad
+  sinks ``(1 - d)/d`` times the reference's static deflection (:func:`rest_penetration`;
+  a standing lab crane sinks 0.9 um, the AT-60 3.4 um, against the 2 mm and 31 mm a
+  far pad rises at the tip threshold),
+  and a constant d makes every pad a linear spring of one stiffness (MuJoCo regularises
+  with one approximate inverse mass per body pair, the same for all the carrier's pads):
+  the pads share the weight as :func:`crane_advisor.stability.pad_reactions` assumes
+  (equal-stiffness pads on a rigid carrier; 1.5e-6 of the weight apart, a test), and
+  the centre of pressure is the static CoG to 5e-7 m;
+* ``solref = (2 dt, 5)``: the shortest time constant MuJoCo accepts without disabling
+  its safety clamp (2 dt), overdamped 5 times. Critically damped (1), the nanometre
+  settling of a lightly loaded pad after a step in drive torque overshoots, and the
+  pad leaves the ground for one step: a false lift-off (stability margin 0) on 2 of 4
+  near-limit slews tried, where PyBullet and the reduced-order engine stay at 0.33-0.40;
+  at 3 one remained, at 5 and 7 none, with the margins within 0.002 of the reduced-order
+  engine's. A landing pad does not bounce;
+* elliptic friction cones, coefficient 1 (PyBullet's pads), sliding only (condim 3),
+  Newton solver to a 1e-10 tolerance;
+* the pads start pressed in by half :func:`rest_penetration`, about where they settle:
+  started on the surface, contacts are not active in the first step, and that step of
+  free fall sets a load in the wind swinging by 0.005 deg.
+
+The slew drive is a torque motor whose control is computed every step from the law of
+PyBullet's VELOCITY_CONTROL (and of the reduced-order engine): the torque that brings
+the slew rate to the commanded rate in this step, capped at ``slew.max_torque``. MuJoCo
+is asked for it: after the step's positions and velocities (``mj_step1``), the slew
+joint's acceleration is evaluated at zero torque and at the cap (``mj_forwardSkip``
+from the velocity stage, so the rope's reaction, the load's coupling and the carrier's
+contacts are all in it), the torque is interpolated between the two (the response is
+linear in the torque to the solver's tolerance: unclamped, the rate after the step is
+the commanded one to 3e-7 rad/s), clipped to the cap and applied (``mj_step2``). With a ramp (``slew.acceleration``) the
+step's target is the commanded rate limited to the current rate +- ramp x dt, as in
+the other engines. A
+``velocity`` actuator with a ``forcerange`` was not chosen: a gain kv closes only
+``kv dt / (J + kv dt)`` of the rate error per step under the implicit integrators (and
+explicit Euler is unstable for ``kv dt > 2 J``), so it meets the law only in the limit
+of infinite gain, and J, the inertia the drive meets, is not a constant (the swinging
+load, the carrier on its pads).
+
+A steady wind force on the payload (horizontal, radially outward along the boom's
+current slew angle) is set every step in ``xfrc_applied`` at the load's centre of mass;
+the load starts at rest leaning ``atan(F / (m g))`` outward. Before the slew the crane
+stands :data:`.bullet.SETTLE_S` on its pads with the drive holding. The trace is
+recorded as PyBullet's (:func:`.bullet.record_interval` steps per sample, the ground
+reaction, from the pad contacts' normal forces, averaged over each sample's steps) and
+summarised by :func:`crane_advisor.slewing.summarize`, the tip-over at
+:data:`crane_advisor.slewing.TIP_TILT_DEG` of carrier tilt.
+
+``mujoco`` is an optional dependency (``pip install crane-advisor[mujoco]``), imported
+only when a simulator is opened.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ..crane import Crane
+from ..errors import InputError
+from ..slewing import TIP_TILT_DEG, SlewCase, SlewModel, SlewResult, build_command, slew_model, summarize
+from .bullet import PAD_FRICTION, PAYLOAD_RADIUS_FRACTION, SETTLE_S, _trace, record_interval, slewing_body_inertia
+
+__all__ = ["MujocoWorld", "open_simulator", "crane_mjcf", "import_mujoco", "rest_penetration"]
+
+#: Constant contact impedance d (solimp dmin = dmax): a pad's penetration at rest is
+#: (1 - d)/d of the reference spring's static deflection.
+CONTACT_IMPEDANCE = 0.9999
+#: Contact reference time constant, in time steps (MuJoCo's safe minimum).
+CONTACT_TIME_STEPS = 2.0
+#: Contact reference damping ratio: overdamped, so a lightly loaded pad does not leave the
+#: ground for a step after a change in drive torque (see the module docstring).
+CONTACT_DAMPING_RATIO = 5.0
+SOLVER_TOLERANCE = 1e-10
+SOLVER_ITERATIONS = 100
+
+
+def import_mujoco() -> Any:
+    """The ``mujoco`` module, or an InputError saying how to install it.
+
+    Returns
+    -------
+    module
+        ``mujoco``.
+
+    Raises
+    ------
+    InputError
+        When ``mujoco`` cannot be imported.
+    """
+    try:
+        import mujoco
+    except ImportError as error:
+        raise InputError(
+            f"--engine mujoco: the mujoco package is not installed ({error}); install it with"
+            " `pip install crane-advisor[mujoco]`"
+        ) from None
+    return mujoco
+
+
+def _f(value: float) -> str:
+    return repr(float(value))
+
+
+def _v(values: Any) -> str:
+    return " ".join(_f(v) for v in values)
+
+
+def rest_penetration(model: SlewModel) -> float:
+    """The scale (m) of a pad's penetration at rest: ``(1 - d)/d g / k`` with k the
+    contact reference's stiffness ``1 / (time constant x damping ratio)^2``, the
+    penetration of one contact carrying its body's weight alone (the four pads of a
+    standing crane sink about half of it: lab crane 0.9 um, AT-60 3.4 um).
+
+    Parameters
+    ----------
+    model : SlewModel
+        The case's rigid-body model (its time step and gravity).
+
+    Returns
+    -------
+    float
+        m.
+    """
+    d = CONTACT_IMPEDANCE
+    stiffness = 1.0 / (CONTACT_TIME_STEPS * model.dt * CONTACT_DAMPING_RATIO) ** 2
+    return (1.0 - d) / d * model.crane.gravity / stiffness
+
+
+def crane_mjcf(model: SlewModel) -> str:
+    """The MJCF text of the crane of ``model``: ground plane, carrier on its pads, slewing
+    body on the slew hinge, load on its ball joint, the slew motor.
+
+    Parameters
+    ----------
+    model : SlewModel
+        The case's rigid-body model (pose, load, rope, time step).
+
+    Returns
+    -------
+    str
+        An MJCF document; angles and the initial pose are set on the compiled model.
+    """
+    crane = model.crane
+    dt = model.dt
+    radius = crane.pad_radius
+    slew_mass, slew_com, (qx, qy, qz, qw), slew_diag = slewing_body_inertia(model)
+    load_r = PAYLOAD_RADIUS_FRACTION * model.rope_length
+    payload_inertia = 0.4 * model.load * load_r**2
+    solref = f"{_f(CONTACT_TIME_STEPS * dt)} {_f(CONTACT_DAMPING_RATIO)}"
+    solimp = f"{_f(CONTACT_IMPEDANCE)} {_f(CONTACT_IMPEDANCE)} 0.001 0.5 2"
+    pads = "\n".join(
+        f'        <geom name="pad{i}" type="sphere" size="{_f(radius)}" pos="{_f(x)} {_f(y)} {_f(radius)}"'
+        f' condim="3" friction="{_f(PAD_FRICTION)} 0 0" solref="{solref}" solimp="{solimp}"/>'
+        for i, (x, y) in enumerate(crane.pads)
+    )
+    return f"""<mujoco model="crane">
+  <compiler angle="radian" inertiafromgeom="false"/>
+  <option timestep="{_f(dt)}" gravity="0 0 {_f(-crane.gravity)}" integrator="Euler" cone="elliptic"
+          solver="Newton" iterations="{SOLVER_ITERATIONS}" tolerance="{SOLVER_TOLERANCE:g}"/>
+  <worldbody>
+    <geom name="ground" type="plane" size="0 0 1" condim="3" friction="{_f(PAD_FRICTION)} 0 0"
+          solref="{solref}" solimp="{solimp}"/>
+    <body name="carrier">
+      <freejoint name="carrier"/>
+      <inertial pos="{_v(crane.carrier_com)}" mass="{_f(crane.carrier_mass)}"
+                diaginertia="{_v(crane.carrier_inertia)}"/>
+{pads}
+      <body name="slewing">
+        <joint name="slew" type="hinge" axis="0 0 1" damping="0" armature="0"/>
+        <inertial pos="{_v(slew_com)}" quat="{_v((qw, qx, qy, qz))}" mass="{_f(slew_mass)}"
+                  diaginertia="{_v(slew_diag)}"/>
+        <body name="load" pos="{_f(model.pose.tip_r)} 0 {_f(model.pose.tip_z)}">
+          <joint name="rope" type="ball" damping="0" armature="0"/>
+          <inertial pos="0 0 {_f(-model.rope_length)}" mass="{_f(model.load)}"
+                    diaginertia="{_v([payload_inertia] * 3)}"/>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor name="drive" joint="slew" gear="1"/>
+  </actuator>
+</mujoco>
+"""
+
+
+class MujocoWorld:
+    """The MuJoCo engine as a :class:`~crane_advisor.engines.Simulator`: the model is
+    compiled anew for every simulation (a few ms), so runs are deterministic and
+    independent."""
+
+    def __init__(self) -> None:
+        self.mj = import_mujoco()
+        self.model: Any = None
+        self.data: Any = None
+        self._force = np.zeros(6)
+
+    def close(self) -> None:
+        """Drop the compiled model and its data."""
+        self.model = self.data = None
+
+    def __enter__(self) -> "MujocoWorld":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def build(self, model: SlewModel, start_angle: float) -> None:
+        """Compile the crane of ``model`` with the boom at ``start_angle`` rad and the load
+        at rest in its wind-deflected equilibrium (``self.model``, ``self.data``).
+
+        Parameters
+        ----------
+        model : SlewModel
+            The case's rigid-body model.
+        start_angle : float
+            Slew angle, rad.
+        """
+        mj = self.mj
+        m = mj.MjModel.from_xml_string(crane_mjcf(model))
+        d = mj.MjData(m)
+        self.model, self.data = m, d
+        self.slew_q = int(m.jnt_qposadr[m.joint("slew").id])
+        self.slew_v = int(m.jnt_dofadr[m.joint("slew").id])
+        self.load_body = int(m.body("load").id)
+        # the pads start pressed into the ground by about their penetration at rest (see
+        # rest_penetration): starting on the surface, MuJoCo's contacts are not active in
+        # the first step, and that one step of free fall would set the load swinging in a wind
+        d.qpos[2] = -0.5 * rest_penetration(model)
+        d.qpos[self.slew_q] = start_angle
+        # the load at rest in the wind: the rope leans outward, a rotation about the boom frame's -y
+        half = -0.5 * model.wind_deflection
+        rope_q = int(m.jnt_qposadr[m.joint("rope").id])
+        d.qpos[rope_q: rope_q + 4] = (math.cos(half), 0.0, math.sin(half), 0.0)
+        mj.mj_forward(m, d)
+
+    def step(self, rate: float, torque_max: float, wind: float) -> float:
+        """One time step with the drive commanded to ``rate`` rad/s, its torque capped at
+        ``torque_max`` N m, and ``wind`` N on the load; returns the drive torque applied.
+
+        Parameters
+        ----------
+        rate : float
+            Commanded slew rate, rad/s.
+        torque_max : float
+            Drive torque limit, N m.
+        wind : float
+            Wind force on the load, N, radially outward.
+
+        Returns
+        -------
+        float
+            The drive torque of this step, N m.
+        """
+        mj, m, d = self.mj, self.model, self.data
+        if wind:
+            angle = d.qpos[self.slew_q]
+            d.xfrc_applied[self.load_body, 0] = wind * math.cos(angle)
+            d.xfrc_applied[self.load_body, 1] = wind * math.sin(angle)
+        mj.mj_step1(m, d)
+        v = self.slew_v
+        d.ctrl[0] = 0.0
+        mj.mj_forwardSkip(m, d, mj.mjtStage.mjSTAGE_VEL, 0)
+        free = d.qacc[v]
+        d.ctrl[0] = torque_max
+        mj.mj_forwardSkip(m, d, mj.mjtStage.mjSTAGE_VEL, 0)
+        per_torque = (d.qacc[v] - free) / torque_max
+        needed = ((rate - d.qvel[v]) / m.opt.timestep - free) / per_torque
+        torque = min(max(needed, -torque_max), torque_max)
+        d.ctrl[0] = torque
+        mj.mj_step2(m, d)
+        return torque
+
+    def ground_reaction(self) -> np.ndarray:
+        """The ground reaction of the last step: total vertical force (N) and its moments
+        about the y and x axes through the origin, ``(sum f, sum f x, sum f y)``, from the
+        normal forces of the pad contacts (the ground is the plane z = 0, so the normal is
+        vertical and friction horizontal).
+
+        Returns
+        -------
+        ndarray, shape (3,)
+        """
+        mj, m, d = self.mj, self.model, self.data
+        force = self._force
+        fz = fx = fy = 0.0
+        positions = d.contact.pos
+        for i in range(d.ncon):
+            mj.mj_contactForce(m, d, i, force)
+            normal = float(force[0])
+            if normal > 0.0:
+                fz += normal
+                fx += normal * float(positions[i, 0])
+                fy += normal * float(positions[i, 1])
+        return np.array([fz, fx, fy])
+
+    def run(self, crane: Crane, case: SlewCase, keep_trace: bool = False) -> SlewResult:
+        """Simulate one slew (the model is rebuilt for it).
+
+        Parameters
+        ----------
+        crane : Crane
+            The crane, built once from its spec.
+        case : SlewCase
+            The slew.
+        keep_trace : bool
+            Keep every time history in the result.
+
+        Returns
+        -------
+        SlewResult
+        """
+        model = slew_model(crane, case)
+        command = build_command(case, model)
+        self.build(model, math.radians(case.start_deg))
+        mj, m, d = self.mj, self.model, self.data
+        torque_max = crane.drive.max_torque_n_m
+        wind = model.wind_force
+        for _ in range(int(round(SETTLE_S / model.dt))):
+            self.step(0.0, torque_max, wind)
+
+        n_command = len(command.rate)
+        n_total = n_command + int(math.ceil(model.settle_time / model.dt))
+        rates = command.rate.tolist() + [0.0] * (n_total - n_command)
+        every = record_interval(model)
+        rec = np.empty((n_total // every + 1, 12))
+        tip_cos = math.cos(math.radians(TIP_TILT_DEG))
+        tip_index = None
+        reaction = np.zeros(3)  # sums of fz, fz x, fz y over the sample interval
+        load, sq, sv = self.load_body, self.slew_q, self.slew_v
+        ramp_step = model.ramp * model.dt
+        ramped = math.isfinite(ramp_step)
+        n = steps = 0
+        for k in range(n_total):
+            rate = rates[k]
+            if ramped:  # the slew controls' ramp: the target at most ramp x dt from the current rate
+                now = float(d.qvel[sv])
+                rate = now + min(max(rate - now, -ramp_step), ramp_step)
+            applied = self.step(rate, torque_max, wind)
+            # the ground reaction of every step, averaged over the sample interval (as PyBullet's)
+            reaction += self.ground_reaction()
+            steps += 1
+            if (k + 1) % every and k + 1 < n_total:
+                continue
+            mj.mj_kinematics(m, d)  # positions of the new state (mj_step leaves the old ones)
+            load_pos, tip_pos = d.xipos[load], d.xpos[load]
+            qx, qy = d.qpos[4], d.qpos[5]
+            fz, fx, fy = reaction / steps
+            rec[n] = (
+                k + 1, d.qpos[sq], d.qvel[sv], applied, load_pos[0] - tip_pos[0], load_pos[1] - tip_pos[1],
+                load_pos[2] - tip_pos[2], qx, qy, fz, fx, fy,
+            )
+            reaction[:] = 0.0
+            steps = 0
+            n += 1
+            if tip_index is None and 1.0 - 2.0 * (qx * qx + qy * qy) < tip_cos:
+                tip_index = n - 1
+                if case.stop_on_tip:
+                    break
+        return summarize(_trace(rec[:n], model), command, model, case, "mujoco", tip_index, keep_trace)
+
+
+def open_simulator(gui: bool = False) -> MujocoWorld:
+    """The engine registry's entry point.
+
+    Parameters
+    ----------
+    gui : bool
+        Refused: this engine has no view here.
+
+    Returns
+    -------
+    MujocoWorld
+
+    Raises
+    ------
+    InputError
+        For ``gui``, or when ``mujoco`` is not installed.
+    """
+    if gui:
+        raise InputError("--gui: only the pybullet engine has a GUI")
+    return MujocoWorld()

@@ -1,0 +1,102 @@
+"""Verdicts that do not depend on the time step: a slew near a verdict's threshold is
+re-run at a quarter of the step and that answer kept; the ground reaction is the mean over
+each sample interval, so the solver's single-step spikes do not decide a verdict."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+
+from crane_advisor import Crane, load_spec
+from crane_advisor.chart import chart_cell
+from crane_advisor.engines import REFINE_FACTOR, REFINE_MARGIN, Engine, near_threshold, run_refined, simulate
+from crane_advisor.errors import InputError
+from crane_advisor.lift import keeps_reserve
+from crane_advisor.slewing import SlewCase
+
+from .conftest import LAB
+
+CRANE = Crane.from_spec(load_spec(LAB))
+RATED_07 = chart_cell(CRANE, 0.9144, 0.7).rated_load_kg
+
+
+def test_the_borderline_paper_case_is_refined_to_the_fine_step_answer():
+    """R 0.7 m, rated load, 44 deg/s unshaped: at 1/240 s the carrier rocks just past the
+    tip-over tilt, at 1 ms and finer it does not (an independent MuJoCo model agrees with
+    1 ms). Refined, the default step gives the fine answer."""
+    case = SlewCase(0.9144, 0.7, RATED_07, 44.0)
+    coarse = simulate(CRANE, case, Engine.PYBULLET, refine=False)
+    refined = simulate(CRANE, case, Engine.PYBULLET)
+    one_ms = simulate(CRANE, case.with_(time_step_s=1e-3), Engine.PYBULLET, refine=False)
+    assert coarse.tipped and not one_ms.tipped  # the flip the refinement is for
+    assert refined.refined and refined.time_step_s == pytest.approx(CRANE.simulation.time_step / REFINE_FACTOR)
+    assert refined.tipped == one_ms.tipped
+    assert refined.lift_off_time_s is not None  # a side lifted: the margin is at its threshold
+
+
+@pytest.mark.parametrize("engine", [Engine.PYBULLET, Engine.PENDULUM], ids=lambda e: e.value)
+def test_refined_verdicts_are_stable_under_halving_the_step(engine):
+    """On lab-crane slews around the tipping speeds (rated loads, 0.75-1.5 x the drive max,
+    unshaped and shaped), the tip-over and lift-off verdicts at the default step and at half
+    of it agree; without refinement one of them flips (the lift-off at R 0.6 m, 22.6 deg/s
+    sits 0.05 from its threshold at 1/240 s)."""
+    changed = []
+    for radius in (0.5, 0.6, 0.7, 0.8):
+        load = chart_cell(CRANE, 0.9144, radius).rated_load_kg
+        for fraction in (0.75, 1.0, 1.46):
+            for command in ("unshaped", "shaped"):
+                case = SlewCase(0.9144, radius, load, fraction * 30.1, command=command)
+                full = simulate(CRANE, case, engine)
+                half = simulate(CRANE, case.with_(time_step_s=CRANE.simulation.time_step / 2), engine)
+                verdicts = [(r.tipped, r.lift_off_time_s is None) for r in (full, half)]
+                if verdicts[0] != verdicts[1]:
+                    changed.append((radius, fraction, command, verdicts))
+    assert changed == []
+
+
+def test_a_kept_trace_does_not_change_the_result():
+    """The recorded samples are the same with and without a trace (the ground reaction is
+    averaged over each sample interval either way), so plots show what was decided."""
+    case = SlewCase(0.9144, 0.6, chart_cell(CRANE, 0.9144, 0.6).rated_load_kg, 22.575)
+    a = simulate(CRANE, case, Engine.PYBULLET, refine=False)
+    b = simulate(CRANE, case, Engine.PYBULLET, keep_trace=True, refine=False)
+    assert a.min_stability_margin == b.min_stability_margin and a.peak_swing_deg == b.peak_swing_deg
+    assert b.trace is not None and b.trace.stability_margin.min() == b.min_stability_margin
+
+
+def test_near_threshold_band():
+    result = simulate(CRANE, SlewCase(0.9144, 0.7, 0.3, 5.0), Engine.PENDULUM, refine=False)
+    assert not near_threshold(result)  # a slow slew keeps most of its margin
+    for margin, thresholds, near in [(REFINE_MARGIN - 1e-6, (0.0,), True), (REFINE_MARGIN, (0.0,), False),
+                                     (-0.3, (0.0,), True), (0.5, (0.0, 0.4), True), (0.56, (0.0, 0.4), False)]:
+        assert near_threshold(replace(result, min_stability_margin=margin), thresholds) is near, (margin, thresholds)
+
+
+class _Coarse:
+    """An engine that answers near the threshold at the case's step and refuses a finer one
+    (as the step budget would)."""
+
+    def __init__(self, result):
+        self.result, self.steps = result, []
+
+    def run(self, crane, case, keep_trace=False):
+        self.steps.append(case.time_step_s)
+        if case.time_step_s is not None:
+            raise InputError("slew: too many steps")
+        return replace(self.result)
+
+
+def test_a_verdict_that_cannot_be_refined_is_unresolved_and_never_safe():
+    near = replace(simulate(CRANE, SlewCase(0.9144, 0.7, 0.3, 5.0), Engine.PENDULUM, refine=False),
+                   min_stability_margin=0.05)
+    engine = _Coarse(near)
+    result = run_refined(engine, CRANE, SlewCase(0.9144, 0.7, 0.3, 5.0))
+    assert engine.steps == [None, pytest.approx(near.time_step_s / REFINE_FACTOR)]
+    assert result.unresolved and not result.refined
+    assert not keeps_reserve(result, 0.0)
+    from crane_advisor.envelope.cache import SimRecord
+    from crane_advisor.envelope.runner import _safe
+
+    assert not _safe(SimRecord.model_validate(result.to_dict()))
+    assert _safe(SimRecord.model_validate(replace(result, unresolved=False).to_dict()))
