@@ -1,6 +1,9 @@
 """Operator advisory PDF (`crane-advisor report`): the numbers in the PDF are the JSON
-outputs' numbers rounded by the shared formatting functions; the PDF is reproducible,
-written atomically, with vector figures; a bad spec writes nothing.
+outputs' numbers rounded by the shared formatting functions; the recommendation table is
+the Advisory's; one colour language; imperial numbers are imperial and rounded as load
+charts print them; the shaper card's amplification numbers are the shaper analysis's;
+every page is portrait and well filled; the PDF is reproducible, written atomically, with
+vector figures; a bad spec writes nothing.
 
 Most tests share one report of the lab crane, pendulum engine, 0.9144 m boom, built
 once per module with a fresh cache (about 5 s).
@@ -14,6 +17,7 @@ import re
 import shutil
 import subprocess
 
+import numpy as np
 import pytest
 from pypdf import PdfReader
 from pypdf.generic import ContentStream
@@ -42,7 +46,13 @@ def kg(value: float) -> str:
 
 
 def lb(value_kg: float) -> str:
-    return f"{_sig3(value_kg / LB)} lb"
+    """A rating in lb as an imperial chart prints it: down to 3 significant digits, in
+    steps of at most 100 lb."""
+    value = value_kg / LB
+    step = min(10.0 ** (math.floor(math.log10(value)) - 2), 100.0)
+    down = math.floor(round(value / step, 6)) * step
+    decimals = max(0, -math.floor(math.log10(step) + 1e-9))
+    return f"{down:,.{decimals}f} lb"
 
 
 def deg(value: float) -> str:
@@ -117,7 +127,7 @@ def test_pdf_numbers_match_the_json_outputs(cli, lab_report):
         cell = next(c for c in rated if c["boom_length_m"] == 0.9144 and c["radius_m"] == radius)
         assert kg(cell["rated_load_kg"]) in text
         assert deg(cell["boom_angle_deg"]) in text
-    # the safe speeds (deg/s and rpm), swing and 90 deg times of every simulated row
+    # the details: safe speeds (deg/s and rpm), swing and 90 deg times of every simulated row
     rows = [r for r in env["rows"] if r["unshaped"] is not None]
     assert len(rows) == 7
     drive = env["max_speed_deg_s"]
@@ -127,15 +137,69 @@ def test_pdf_numbers_match_the_json_outputs(cli, lab_report):
             assert speed_rpm(scan["max_safe_speed_deg_s"], scan["scan_limited"]) in text, (row["radius_m"], kind)
             assert deg(scan["peak_swing_deg"]) in text
             assert seconds(scan["completion_time_s"]) in text
-            assert speed_rpm(min(scan["max_safe_speed_deg_s"], drive)) in text
-    # statically safe but tipping at full speed: highlighted with a word, once per such row
+        # the failure map's margins, 3 decimals, after the word of their colour
+        for point in row["failure_map"].values():
+            if not point["tipped"]:
+                word = "lifts" if point["min_stability_margin"] <= 0 else "ok"
+                assert f"{word} {point['min_stability_margin']:.3f}" in text
+    # statically safe but tipping at full speed: said in the result column, once per such row
     tipping = [r for r in rows if r["failure_map"]["1"]["tipped"]]
     assert tipping, "the lab crane tips at full speed somewhere on the 0.9144 m boom"
-    assert text.count("unshaped: tips at full speed") == len(tipping) + 1  # + the explanation above the table
-    # a specific scan-limited row and a specific limited one, as the tables print them
+    assert text.count("TIPS at full speed") == len(tipping)
     lowest = min(rows, key=lambda r: r["unshaped"]["max_safe_speed_deg_s"])
     assert f"{speed(lowest['unshaped']['max_safe_speed_deg_s'])} (" in text
     assert ">=" + speed(2 * drive) in text
+
+
+def _advisory(cache, units_boom=BOOM):
+    from crane_advisor.advisory import build_advisory
+
+    return build_advisory(LAB, engine="pendulum", boom_lengths=[float(units_boom)], date=DATE, cache_dir=cache)
+
+
+def test_recommendation_table_is_the_advisorys(lab_report):
+    """Recommendation first, portrait, in readable type: per row boom, radius, rated load,
+    the recommended speed shaper OFF and ON in deg/s and % of the drive max, and the result,
+    in the Advisory's order, with the Advisory's numbers."""
+    pdf, cache = lab_report
+    advisory = _advisory(cache)
+    drive = advisory.drive_max_deg_s
+    pages = _page_texts(pdf)
+    index = next(i for i, t in enumerate(pages) if "Recommended max slew speed =" in t)
+    page = pages[index]
+    assert index <= 2, "the recommendation comes before the details"
+    assert page.index("shaper OFF") < page.index("shaper ON")
+    checked = 0
+    for advice in advisory.rows:
+        row = advice.row
+        head = f"{row.boom_length_m:.4g} m {row.radius_m:.4g} m "
+        if advice.status.value == "not_simulated":
+            assert head + "- not simulated" in page
+            continue
+        off, on = advice.recommended_off_deg_s, advice.recommended_on_deg_s
+        line = (head + f"{kg(row.rated_load_kg)} {speed(off)} {100 * off / drive:.0f} % {speed(on)}"
+                f" {100 * on / drive:.0f} % ")
+        assert line in page, line
+        result = page[page.index(line) + len(line):]
+        expected = {"tips_at_full_speed": "TIPS at full speed", "tips_at_lower_speed": "TIPS below full speed",
+                    "ok": ("safe", "a side LIFTS")}[advice.status.value]
+        assert result.startswith(expected), (line, result[:30])
+        checked += 1
+    assert checked == 7
+    # the lab crane's tipping rows: a reduced speed without the shaper, the drive max with it
+    assert "20.7 deg/s 69 % 30.1 deg/s 100 % TIPS at full speed" in page
+    # portrait, and no text on the page smaller than 7.5 pt
+    reader = PdfReader(str(pdf))
+    sizes = _font_sizes(reader, index)
+    assert min(sizes) >= 7.5, sorted(sizes)[:5]
+    for p in reader.pages:
+        assert float(p.mediabox.width) < float(p.mediabox.height)
+
+
+def _font_sizes(reader, index) -> list[float]:
+    page = reader.pages[index]
+    operations = ContentStream(page.get_contents(), reader).operations
+    return [float(args[1]) for args, op in operations if op == b"Tf"]
 
 
 def test_title_block_identifies_inputs(lab_report):
@@ -152,20 +216,21 @@ def test_title_block_identifies_inputs(lab_report):
     assert f"crane-advisor {__version__}" in text
     assert "0.5715 m" in text and "pendulum" in text
     assert "page 1 of" in text
-    reader = PdfReader(str(pdf))
-    assert len(reader.pages) >= 7
 
 
 def test_sections_and_shaper_card(lab_report):
     pages = _page_texts(lab_report[0])
     text = " ".join(pages)
-    for heading in ("1. Static load chart", "2. Slew-speed advisory", "Fig. 3a", "Fig. 4", "Fig. 7",
-                    "3. Input shaper card", "4. Automated 90 deg comparison", "5. Assumptions and limits"):
-        assert heading in text, heading
-    # omega_n in rad/s and Hz with the seed-paper note; the 5 % rope-length band
+    headings = ("1. Static load chart", "2. Slew-speed advisory", "Fig. 3a", "2.2 Details", "2.3 Details", "Fig. 4",
+                "Fig. 7", "3. Input shaper card", "4. Automated 90 deg comparison", "5. Assumptions and limits")
+    body = " ".join(pages[1:])  # after the title page's contents
+    positions = [body.index(h) for h in headings]
+    assert positions == sorted(positions), "sections out of order"
+    # the card in plain words, the engineer's data after it: omega_n in rad/s and Hz with the seed-paper note
+    assert "What the shaper does" in text and "When to re-set it" in text
     assert "4.143 rad/s = 0.659 Hz" in text
     assert "values are rad/s" in text
-    assert re.search(r"rope lengths 0\.5\d+ m to 0\.6\d+ m", text)
+    assert re.search(r"rope lengths from 0\.5\d+ m to 0\.6\d+ m", text)
     for omitted in ("wind", "ground bearing", "flexibility", "double pendulum", "operator variability"):
         assert omitted in text
     assert "0.25 deg" in text
@@ -175,18 +240,79 @@ def test_sections_and_shaper_card(lab_report):
         assert "manufacturer's chart governs" in page
 
 
+def test_shaper_card_amplification_is_the_analysis(lab_report):
+    """The card says plainly that the shaper AMPLIFIES swing on a much shorter rope, with
+    the factors and the break-even rope length of the shaper analysis."""
+    from crane_advisor.shapers.analysis import residual_vibration
+
+    pdf, cache = lab_report
+    shaper = _advisory(cache).shaper
+    rope = 0.5715
+    text = _text(pdf)
+    assert "AMPLIFIES the swing" in text
+
+    def residual(rope_m):  # the analysis's residual vibration at the pendulum frequency of a rope
+        return residual_vibration(shaper.amplitudes, shaper.times, math.sqrt(9.81 / rope_m))
+
+    quarter, sixth = residual(rope / 4), residual(rope / 6)
+    assert 2.0 < quarter < sixth < 3.5  # "up to about 3 x", from the analysis, not a constant
+    assert f"a quarter of the set length ({rope / 4:.4g} m) it leaves {quarter:.1f} times the swing" in text
+    assert f"a sixth of the set length ({rope / 6:.4g} m) it leaves {sixth:.1f} times the swing" in text
+    assert f"{100 * quarter:.0f} % = {quarter:.1f} times" in text
+    # below this rope the shaper leaves more swing than none: residual = 100 %, by bisection here
+    low, high = rope / 4, rope
+    for _ in range(80):
+        mid = 0.5 * (low + high)
+        low, high = (low, mid) if residual(mid) <= 1.0 else (mid, high)
+    assert residual(0.99 * low) > 1.0 > residual(1.01 * low)
+    assert f"Below a rope of {low:.4g} m it does more harm than good" in text
+    # longer ropes never make it worse, and the card says how much is left at twice the length
+    assert f"twice the set length: {100 * residual(2 * rope):.0f} % of the swing left" in text
+
+
 def test_imperial_units(tmp_path, lab_report, cli):
+    """Imperial everywhere: lb and ft rounded as load charts print them, moments in lbf ft,
+    gravity in ft/s^2, no SI unit on any page (figures' text included)."""
     _, cache = lab_report
     out = tmp_path / "imperial.pdf"
     code, stdout, _ = cli(*_report_args(out, cache, "--units", "imperial"))
     assert code == 0
-    text = _text(out)
+    pages = _page_texts(out)
+    text = " ".join(pages)
     chart = _json(cli, "chart", LAB, "--json")
     for cell in chart["cells"]:
         if cell["rated_load_kg"] is not None and cell["boom_length_m"] == 0.9144:
             assert lb(cell["rated_load_kg"]) in text
-    assert f"{0.5715 / 0.3048:.4g} ft" in text
+    assert "Rope length 1.9 ft" in text  # 0.5715 m = 1.875 ft, to 0.1 ft
+    assert "rope lengths from 1.8 ft to 1.9 ft" in text  # the band's ends rounded inward
+    for radius_ft in ("0.65 ft", "1 ft", "1.3 ft", "1.6 ft", "2 ft", "2.3 ft", "2.6 ft"):  # 0.2 ... 0.8 m
+        assert f"3 ft {radius_ft}" in text, radius_ft
+    assert f"torque {2.0 / (LB * 9.80665 * 0.3048):.2f} lbf ft" in text  # the slew drive, 2 N m
+    assert re.search(r"peak drive torque \d\.\d\d lbf ft \d\.\d+ lbf ft", text)  # the comparison's
+    assert "32.2 ft/s^2" in text
     assert "deg/s" in text and "rpm" in text
+    for i, page in enumerate(pages, start=1):
+        assert " N m" not in page and "kN" not in page, i
+        assert not re.search(r"\bkg\b|\d m\b|\(m\)|m/s\^2|\d mm\b", page), (i, re.search(
+            r".{40}(\bkg\b|\d m\b|\(m\)|m/s\^2|\d mm\b).{10}", page))
+        assert not re.search(r"\d\.\d{3,} ft", page), (i, re.search(r".{30}\d\.\d{3,} ft", page))
+
+
+def test_load_chart_rounding_of_imperial_numbers():
+    from crane_advisor.formatting import UnitSystem, fmt_length, fmt_mass, fmt_moment
+
+    u = UnitSystem("imperial", chart_rounding=True)
+    assert fmt_length(3.0, u) == "10 ft"  # not 9.843 ft
+    assert [fmt_length(x, u) for x in (11.0, 17.0, 41.0)] == ["36 ft", "56 ft", "135 ft"]
+    assert fmt_mass(17000.0, u) == "37,400 lb"  # 37,479 lb down to 100 lb: a rating is never rounded up
+    assert fmt_mass(2000.0, u) == "4,400 lb"  # 4,409 lb down to 10 lb
+    assert fmt_moment(250e3, u) == "184,400 lbf ft"
+    assert fmt_length(0.6041, u, "down") == "1.9 ft" and fmt_length(0.5419, u, "up") == "1.8 ft"
+    # close radii stay apart: the steps get finer until every label differs
+    apart = UnitSystem("imperial", chart_rounding=True, keep_apart=[[3.0, 3.1, 3.2]])
+    assert len({fmt_length(x, apart) for x in (3.0, 3.1, 3.2)}) == 3
+    # SI is not changed by it
+    assert fmt_length(0.9144, UnitSystem("si", chart_rounding=True)) == "0.9144 m"
 
 
 def test_full_size_chart_is_all_in_the_pdf(tmp_path, cli):
@@ -207,23 +333,87 @@ def test_full_size_chart_is_all_in_the_pdf(tmp_path, cli):
 # ------------------------------------------------------------------ rendering and vectors
 
 
-def test_page_renders_not_blank(lab_report, tmp_path):
+def _render(pdf, tmp_path):
+    """Each page as an RGB array (pdftoppm, 40 dpi)."""
     if shutil.which("pdftoppm") is None:
         pytest.skip("pdftoppm (poppler-utils) is not installed: cannot render a PDF page to check it")
     from matplotlib.image import imread
 
+    prefix = tmp_path / "page"
+    subprocess.run(["pdftoppm", "-r", "40", "-png", str(pdf), str(prefix)], check=True)
+    return [imread(str(path))[..., :3] for path in sorted(tmp_path.glob("page-*.png"))]
+
+
+def test_pages_are_filled(lab_report, tmp_path):
+    """7 portrait pages, none mostly blank: on every page but the last the content (header
+    and footer left out) reaches down over at least 60 % of the frame (the last: 40 %),
+    and every page carries text."""
     pdf, _ = lab_report
     pages = _page_texts(pdf)
-    index = next(i for i, t in enumerate(pages, start=1) if "Fig. 3a - failure map" in t)
-    prefix = tmp_path / "page"
-    subprocess.run(["pdftoppm", "-r", "50", "-png", "-singlefile", "-f", str(index), "-l", str(index), str(pdf),
-                    str(prefix)], check=True)
-    image = imread(str(prefix) + ".png")[..., :3]
-    ink = (image < 0.9).any(axis=-1).mean()
-    assert ink > 0.03, f"page {index} is nearly blank ({100 * ink:.1f} % ink)"
-    # saturated pixels come only from the overlaid figure (the table shading is pale)
-    saturated = (image.max(axis=-1) - image.min(axis=-1) > 0.25).sum()
-    assert saturated > 500, "the failure-map figure did not render on its page"
+    assert len(pages) == 7
+    for i, text in enumerate(pages, start=1):
+        assert len(text) > 600, (i, len(text))
+    images = _render(pdf, tmp_path)
+    assert len(images) == len(pages)
+    for i, image in enumerate(images, start=1):
+        h = image.shape[0]
+        top, bottom = int(h * 46 / 842) + 2, h - int(h * 50 / 842) - 2  # the frame between header and footer
+        rows = np.nonzero((image[top:bottom] < 0.85).any(axis=-1).any(axis=-1))[0]
+        filled = (rows.max() + 1) / (bottom - top) if rows.size else 0.0
+        least = 0.4 if i == len(images) else 0.6
+        assert filled >= least, f"page {i} is mostly blank: content over {100 * filled:.0f} % of the frame"
+
+
+def _near(image, hex_colour, tol=0.03):
+    rgb = np.array([int(hex_colour[k:k + 2], 16) / 255 for k in (1, 3, 5)])
+    return int((np.abs(image - rgb) < tol).all(axis=-1).sum())
+
+
+def test_one_colour_language(lab_report, tmp_path):
+    """The table's and the figure's colours are plots.SAFETY's: the failure map's tipping
+    cells are red like the table's tipping rows, lifting cells amber, others green; the
+    old palette (yellow, orange) is gone; the colour key says what each colour means."""
+    from crane_advisor.plots import COLORS, SAFETY, Safety, row_safety
+
+    pdf, cache = lab_report
+    advisory = _advisory(cache)
+    for advice in advisory.rows:  # one verdict for table and figure
+        verdict = row_safety(advice.row, advisory.drive_max_deg_s)
+        tips = advice.status.value in ("tips_at_full_speed", "tips_at_lower_speed")
+        assert (verdict is Safety.UNSAFE) == tips
+    pages = _page_texts(pdf)
+    text = " ".join(pages)
+    for verdict, mark in SAFETY.items():  # page 1, under the table, and the figure's legend (colours it uses)
+        least = 2 if verdict is Safety.NOT_SIMULATED else 3
+        assert text.count(f"{mark.name} = {mark.meaning}") >= least, mark
+    assert not ({c.lower() for c in COLORS.values()} & {m.fill.lower() for m in SAFETY.values()})
+    images = _render(pdf, tmp_path)
+    table = next(i for i, t in enumerate(pages) if "Recommended max slew speed =" in t)
+    figure = next(i for i, t in enumerate(pages) if "Fig. 3a - failure map" in t)
+    for index in (table, figure):
+        image = images[index]
+        for verdict in (Safety.UNSAFE, Safety.REDUCED, Safety.SAFE):
+            assert _near(image, SAFETY[verdict].fill) > 150, (index, verdict)
+        for old in ("#fee08b", "#fdae61", "#f46d43", "#f6c9c9", "#fde3bf", "#a6d96a"):
+            assert _near(image, old, 0.01) < 20, (index, old)
+
+
+def test_fig7_says_longer_or_shorter(lab_report):
+    """Fig. 7 prints the change of the completion time in words, with no bare sign."""
+    pdf, cache = lab_report
+    advisory = _advisory(cache)
+    fig = plots.shaping_comparison_figure(advisory.envelope, 0.9144)
+    labels = [" ".join(t.get_text().split()) for t in fig.axes[0].texts]
+    rows = advisory.envelope.column(0.9144)
+    assert len(labels) == len(rows)
+    for label, row in zip(labels, rows):
+        ratio = row.shaped.completion_time_s / row.unshaped.completion_time_s
+        word = "longer" if ratio > 1 else "shorter"
+        assert label == f"{abs(100 * (ratio - 1)):.0f} % {word}", label
+    assert "longer" in labels[0]  # at 0.2 m the shaped slew takes longer (at their own max safe speeds)
+    text = _text(pdf)
+    assert f"{labels[0]}" in text
+    assert not re.search(r"[+-]\d+ %", text.replace("+2.7 %", "").replace("-2.7 %", ""))
 
 
 def _images(resources) -> list:
@@ -258,7 +448,7 @@ def test_figures_are_vector(lab_report):
             fonts = page["/Resources"].get_object()["/Font"].get_object()
             names = {str(f.get_object().get("/BaseFont")) for f in fonts.values()}
             assert any("DejaVu" in n for n in names), names  # matplotlib's text, as text
-    assert figure_pages >= 5
+    assert figure_pages >= 4
 
 
 # ------------------------------------------------------------------ reproducible, atomic, errors

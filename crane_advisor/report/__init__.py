@@ -36,7 +36,8 @@ def render_report(advisory: Advisory, units: Units | str = Units.SI) -> bytes:
     bytes
         A PDF.
     """
-    layout = Layout(advisory, UnitSystem(units))
+    chart = advisory.chart
+    layout = Layout(advisory, UnitSystem(units, chart_rounding=True, keep_apart=[chart.radii_m, chart.boom_lengths_m]))
     _make_figures(layout)
 
     def story() -> list:
@@ -54,7 +55,7 @@ def _make_figures(layout: Layout) -> None:
         layout.add_figure(f"fig4_{length!r}", plots.dynamic_limits_figure(a.envelope, length, u))
         layout.add_figure(f"fig7_{length!r}", plots.shaping_comparison_figure(a.envelope, length, u))
     layout.add_figure("sensitivity", plots.sensitivity_figure([(a.shaper, a.band.ratios)], a.shaper.omega_n,
-                                                              a.band.level, a.crane.gravity))
+                                                              a.band.level, a.crane.gravity, u, height=4.4))
     row, s = a.comparison_row, a.envelope.settings
     title = (f"{a.crane.name}: R = {fmt_length(row.radius_m, u)}, boom {fmt_length(row.boom_length_m, u)},"
              f" load {fmt_mass(row.load_kg, u)}, {s.start_deg:g} -> {s.end_deg:g} deg ({a.engine.value})")

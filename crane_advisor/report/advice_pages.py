@@ -1,5 +1,10 @@
-"""The advice pages of the advisory PDF: title block with the key findings, the
-static load chart, and the slew-speed advisory with its figures."""
+"""The advice pages of the advisory PDF: title block with the key findings and the
+colour key, the static load chart, and the slew-speed advisory: the recommendation
+table first, then the failure map, the details and the figures per boom length.
+
+Every colour is a verdict of :data:`crane_advisor.plots.SAFETY`, the same in the
+tables and the figures: red = tips (unsafe) at that speed, amber = a side lifts or only
+a reduced speed is safe, green = safe, grey = not simulated."""
 
 from __future__ import annotations
 
@@ -9,58 +14,36 @@ from xml.sax.saxutils import escape
 from reportlab.lib import colors
 from reportlab.lib.styles import ParagraphStyle
 from reportlab.pdfbase.pdfmetrics import stringWidth
-from reportlab.platypus import (
-    CondPageBreak,
-    KeepTogether,
-    NextPageTemplate,
-    PageBreak,
-    Paragraph,
-    Spacer,
-    Table,
-    TableStyle,
-)
+from reportlab.platypus import CondPageBreak, KeepTogether, PageBreak, Paragraph, Spacer, Table, TableStyle
 
 from .. import __version__
-from ..advisory import RowStatus
+from ..advisory import RowAdvice, RowStatus
 from ..envelope import EnvelopeRow, NotSimulated, code_version
 from ..formatting import (
     fmt_angle,
     fmt_chart_cell,
+    fmt_fixed,
     fmt_length,
     fmt_mass,
-    fmt_number,
+    fmt_moment,
     fmt_percent,
     fmt_rpm,
     fmt_seconds,
     fmt_speed,
     fmt_speed_rpm,
 )
-from .layout import (
-    BOLD,
-    FONT,
-    GRID,
-    HEADER_FILL,
-    LANDSCAPE_H,
-    LANDSCAPE_W,
-    LOWER_FILL,
-    PORTRAIT_H,
-    PORTRAIT_W,
-    UNSAFE_FILL,
-    FigureSlot,
-    Layout,
-    kv_table,
-    mono,
-    p,
-)
+from ..plots import Safety, point_safety, row_safety, speed_safety
+from .layout import BOLD, FONT, GRID, HEADER_FILL, PORTRAIT_W, Layout, colour_key, fill, kv_table, mono, p
 
-__all__ = ["title_section", "chart_section", "advisory_section", "STATUS_TEXT"]
+__all__ = ["title_section", "chart_section", "advisory_section", "STATUS_TEXT", "status_text"]
 
-#: The result column of the advisory table.
+#: The result column of the recommendation table, by the advisory's status (a lift-off
+#: without tip-over is told by :func:`status_text`).
 STATUS_TEXT = {
-    RowStatus.TIPS_AT_FULL_SPEED: "unshaped: tips at full speed",
-    RowStatus.TIPS_AT_LOWER_SPEED: "unshaped: tips below full speed",
-    RowStatus.OK: "ok",
-    RowStatus.NOT_SIMULATED: "",
+    RowStatus.TIPS_AT_FULL_SPEED: "TIPS at full speed",
+    RowStatus.TIPS_AT_LOWER_SPEED: "TIPS below full speed",
+    RowStatus.OK: "safe",
+    RowStatus.NOT_SIMULATED: "not simulated",
 }
 
 
@@ -88,7 +71,7 @@ def title_section(ctx: Layout) -> list:
         ("Rope length", f"{fmt_length(crane.rope_length, u)} (boom-tip sheave to payload centre of mass)"),
         ("Hook block", f"{fmt_mass(crane.hook_mass, u)} (counts as load: ratings are gross)"),
         ("Slew drive", f"max {fmt_speed(ctx.drive_max)} ({fmt_rpm(ctx.drive_max)}), torque"
-         f" {fmt_number(crane.drive.max_torque_n_m, 'N m')}"),
+         f" {fmt_moment(crane.drive.max_torque_n_m, u)}"),
         ("Simulated boom lengths", ", ".join(fmt_length(x, u) for x in lengths)
          + (f" (not simulated here: {', '.join(fmt_length(x, u) for x in skipped)})" if skipped else "")),
         ("Simulated slew", f"{s.end_deg - s.start_deg:g} deg, {s.start_deg:g} -> {s.end_deg:g} deg"
@@ -109,10 +92,14 @@ def title_section(ctx: Layout) -> list:
         Spacer(1, 10),
     ]
     story += _findings(ctx)
-    story.append(p("Contents", st["h2"]))
-    for line in ("1. Static load chart", "2. Slew-speed advisory: max safe slew speed per configuration, failure"
-                 " map, dynamic limits and shaped vs unshaped per boom length", "3. Input shaper card",
-                 "4. Automated 90 deg comparison, unshaped vs shaped", "5. Assumptions and limits"):
+    story += [p("Colours", st["h2"]),
+              p("Every table and figure uses the same four colours:", st["body"]),
+              colour_key(PORTRAIT_W),
+              p("Contents", st["h2"])]
+    for line in ("1. Static load chart", "2. Slew-speed advisory: recommended max slew speed per configuration,"
+                 " failure map, details, and dynamic limits and shaped vs unshaped per boom length",
+                 "3. Input shaper card", "4. Automated 90 deg comparison, unshaped vs shaped",
+                 "5. Assumptions and limits"):
         story.append(p(escape(line), st["bullet"]))
     return story
 
@@ -131,18 +118,22 @@ def _findings(ctx: Layout) -> list:
         names = "; ".join(f"boom {fmt_length(r.boom_length_m, u)} at {fmt_length(r.radius_m, u)}"
                           for r in tipping)
         items.append(f"<b>{len(tipping)} of them are statically safe but TIP without shaping at full speed"
-                     f" ({escape(fmt_speed(ctx.drive_max))})</b>: {escape(names)}. They are shaded red"
+                     f" ({escape(fmt_speed(ctx.drive_max))})</b>: {escape(names)}. They are marked red"
                      " in section 2; their recommended speeds keep them safe.")
         items.append(f"With the shaper on, {len(rescued)} of these {len(tipping)} are safe up to the drive max.")
     else:
         items.append(f"No simulated configuration tips without shaping at full speed"
                      f" ({escape(fmt_speed(ctx.drive_max))}).")
     if lower:
-        items.append(f"{len(lower)} more did not tip at full speed but tipped at a lower scanned speed: without"
-                     " shaping keep them to the recommended speed (shaded orange in section 2).")
+        items.append(f"{len(lower)} more did not tip at full speed but tipped at a lower scanned speed (also"
+                     " marked red): without shaping keep them to the recommended speed.")
+    lifted = [x for x in simulated if row_safety(x.row, ctx.drive_max) is Safety.REDUCED]
+    if lifted:
+        items.append(f"{len(lifted)} more did not tip, but a side of the carrier lifted without shaping at a tested"
+                     " speed up to full speed (marked amber): they are close to tipping.")
     if shaped_slow:
         items.append(f"{len(shaped_slow)} configuration(s) need a speed below the drive max even with shaping:"
-                     " see the 'shaping ON' column of section 2.")
+                     " see the 'shaper ON' columns of section 2.")
     story = [p("Key findings", st["h2"])]
     story += [Paragraph(text, st["bullet"], bulletText="-") for text in items]
     return story
@@ -162,7 +153,7 @@ def chart_section(ctx: Layout) -> list:
     data = [[Paragraph(f"radius ({u.length_unit})", head)]
             + [Paragraph(f"boom {escape(fmt_length(x, u))}", head) for x in chart.boom_lengths_m]]
     for radius in chart.radii_m:
-        line = [fmt_length(radius, u)]
+        line: list = [fmt_length(radius, u)]
         for length in chart.boom_lengths_m:
             line.append(fmt_chart_cell(chart.cell(length, radius), u))
         data.append(line)
@@ -179,7 +170,7 @@ def chart_section(ctx: Layout) -> list:
     ]))
     hook = fmt_mass(chart.hook_mass_kg, u)
     return [
-        NextPageTemplate("portrait"), PageBreak(),
+        PageBreak(),
         p("1. Static load chart", st["h1"]),
         p(f"Rated gross load ({u.mass_unit}) and boom angle (deg from horizontal) per working radius (rows) and"
            f" boom length (columns), over the whole slew working range"
@@ -203,12 +194,12 @@ def chart_section(ctx: Layout) -> list:
 # ---- section 2: slew-speed advisory
 
 
-def _fit_widths(header: list[list], body: list[list[str]], size: float, font: str, skip: set[int],
+def _fit_widths(header: list[list], body: list[list], size: float, font: str, skip: set[int],
                 min_widths: list[float]) -> list[float]:
     """Column widths that fit every body line (except rows in ``skip``, which wrap) without
     wrapping, and every header word; at least ``min_widths``."""
     widths = list(min_widths)
-    pad = 14.0  # the table's default cell padding, 6 pt a side, and a little air
+    pad = 10.0  # the table's cell padding, 4 pt a side, and a little air
     for j, line in enumerate(body):
         if j in skip:
             continue
@@ -216,10 +207,11 @@ def _fit_widths(header: list[list], body: list[list[str]], size: float, font: st
             if isinstance(text, str):
                 for part in text.split("\n"):
                     widths[i] = max(widths[i], stringWidth(part, font, size) + pad)
-    for i, item in enumerate(header[-1]):
-        if isinstance(item, str):
-            longest = max((stringWidth(w, BOLD, size) for w in item.split()), default=0.0)
-            widths[i] = max(widths[i], longest + pad)
+    for row in header:
+        for i, item in enumerate(row):
+            if isinstance(item, str) and i < len(widths):
+                longest = max((stringWidth(w, BOLD, size) for w in item.split()), default=0.0)
+                widths[i] = max(widths[i], longest + pad)
     return widths
 
 
@@ -232,150 +224,232 @@ def _note_text(ctx: Layout, row: EnvelopeRow) -> str:
     return row.reason.describe() if row.reason is not None else "not simulated"
 
 
-def _advisory_table(ctx: Layout) -> Table:
-    u, drive = ctx.units, ctx.drive_max
-    shaper = ctx.advisory.shaper.name.upper()
-    group = ["", "", "", "WITHOUT shaping: max safe speed, and peak swing and 90 deg time at it", "", "",
-             f"WITH shaping ({shaper}): max safe speed, and peak swing and 90 deg time at it", "", "",
-             f"RECOMMENDED MAX = min(max safe, drive max {fmt_speed(drive)})", "",
-             f"Unshaped at full speed ({fmt_speed(drive)})"]
-    head = [f"boom ({u.length_unit})", f"radius ({u.length_unit})", f"rated load ({u.mass_unit}, gross)",
-            "max safe speed", "peak swing", "90 deg time", "max safe speed", "peak swing", "90 deg time",
-            "shaping OFF", "shaping ON", "result"]
-    body: list[list] = []
-    notes: list[int] = []
-    unsafe: list[int] = []
-    lower: list[int] = []
-    slow: list[tuple[int, int]] = []
-    for advice in ctx.advisory.rows:
-        row = advice.row
-        line = [fmt_length(row.boom_length_m, u), fmt_length(row.radius_m, u), fmt_mass(row.rated_load_kg, u)]
-        if advice.status is RowStatus.NOT_SIMULATED:
-            notes.append(len(body))
-            body.append(line + [_note_text(ctx, row)] + [""] * 8)
-            continue
-        for scan in (row.unshaped, row.shaped):
-            assert scan is not None
-            line += [fmt_speed_rpm(scan.max_safe_speed_deg_s, scan.scan_limited),
-                     fmt_angle(scan.peak_swing_deg), fmt_seconds(scan.completion_time_s)]
-        for column, rec in ((9, advice.recommended_off_deg_s), (10, advice.recommended_on_deg_s)):
-            assert rec is not None
-            line.append("none safe: do not slew" if rec <= 0 else fmt_speed_rpm(rec))
-            if rec < drive:
-                slow.append((len(body), column))
-        line.append(STATUS_TEXT[advice.status])
-        if advice.status is RowStatus.TIPS_AT_FULL_SPEED:
-            unsafe.append(len(body))
-        elif advice.status is RowStatus.TIPS_AT_LOWER_SPEED:
-            lower.append(len(body))
-        body.append(line)
-    size = 7.5
-    while True:
-        widths = _fit_widths([group, head], body, size, FONT, set(notes), [30.0] * 11 + [78.0])
-        if sum(widths) <= LANDSCAPE_W or size <= 5.5:
-            break
-        size -= 0.25
-    spare = max(0.0, LANDSCAPE_W - sum(widths))
-    widths = [w + spare / len(widths) for w in widths]
-    head_st = ParagraphStyle("ah", fontName=BOLD, fontSize=size, leading=size * 1.2, alignment=1)
-    note_st = ParagraphStyle("an", fontName=FONT, fontSize=size, leading=size * 1.2)
-    data = [[Paragraph(escape(t), head_st) for t in group], [Paragraph(escape(t), head_st) for t in head]]
-    for i, line in enumerate(body):
-        if i in notes:
-            line = line[:3] + [Paragraph(escape(line[3]), note_st)] + line[4:]
-        data.append(line)
-    style = [
-        ("FONT", (0, 2), (-1, -1), FONT, size, size * 1.2),
-        ("ALIGN", (0, 2), (-1, -1), "RIGHT"),
-        ("ALIGN", (-1, 2), (-1, -1), "CENTER"),
+def status_text(advice: RowAdvice, drive_max_deg_s: float) -> str:
+    """The result column of ``advice``'s row: what the slews without the shaper showed up
+    to the drive max ``drive_max_deg_s`` (deg/s), in the words of its colour."""
+    verdict = row_safety(advice.row, drive_max_deg_s)
+    if verdict is Safety.REDUCED:
+        points = advice.row.failure_map or {}
+        lifted = min((float(k) for k, v in points.items() if point_safety(v) is Safety.REDUCED), default=1.0)
+        return f"a side LIFTS at {fmt_percent(lifted)}"
+    return STATUS_TEXT[advice.status]
+
+
+def _table(data: list[list], widths: list[float], style: list, header_rows: int, size: float) -> Table:
+    base = [
+        ("FONT", (0, header_rows), (-1, -1), FONT, size, size * 1.2),
+        ("ALIGN", (0, header_rows), (-1, -1), "RIGHT"),
         ("VALIGN", (0, 0), (-1, -1), "MIDDLE"),
         ("GRID", (0, 0), (-1, -1), 0.4, GRID),
-        ("BACKGROUND", (0, 0), (-1, 1), HEADER_FILL),
-        ("SPAN", (3, 0), (5, 0)), ("SPAN", (6, 0), (8, 0)), ("SPAN", (9, 0), (10, 0)),
-        ("SPAN", (0, 0), (2, 0)),
-        ("LINEAFTER", (2, 0), (2, -1), 1.2, colors.black),
-        ("LINEAFTER", (5, 0), (5, -1), 1.2, colors.black),
-        ("LINEAFTER", (8, 0), (8, -1), 1.2, colors.black),
-        ("LINEAFTER", (10, 0), (10, -1), 1.2, colors.black),
-        ("TOPPADDING", (0, 0), (-1, -1), 1.5),
-        ("BOTTOMPADDING", (0, 0), (-1, -1), 2),
+        ("BACKGROUND", (0, 0), (-1, header_rows - 1), HEADER_FILL),
+        ("TOPPADDING", (0, 0), (-1, -1), 2),
+        ("BOTTOMPADDING", (0, 0), (-1, -1), 2.5),
+        ("LEFTPADDING", (0, 0), (-1, -1), 4),
+        ("RIGHTPADDING", (0, 0), (-1, -1), 4),
     ]
-    for i in notes:
-        style.append(("SPAN", (3, i + 2), (-1, i + 2)))
-    for i in lower:
-        style.append(("BACKGROUND", (0, i + 2), (-1, i + 2), LOWER_FILL))
-    for i in unsafe:
-        style += [("BACKGROUND", (0, i + 2), (-1, i + 2), UNSAFE_FILL),
-                  ("FONT", (-1, i + 2), (-1, i + 2), BOLD, size, size * 1.2)]
-    for i, col in slow:
-        style.append(("FONT", (col, i + 2), (col, i + 2), BOLD, size, size * 1.2))
-    table = Table(data, colWidths=widths, repeatRows=2, hAlign="LEFT")
-    table.setStyle(TableStyle(style))
+    table = Table(data, colWidths=widths, repeatRows=header_rows, hAlign="LEFT")
+    table.setStyle(TableStyle(base + style))
     return table
 
 
+def _fit(header: list[list], body: list[list], skip: set[int], min_widths: list[float],
+         size: float, smallest: float) -> tuple[list[float], float]:
+    """Column widths and the largest font size (from ``size`` down to ``smallest``) at
+    which the table fits the portrait frame; spare width spread over the columns."""
+    while True:
+        widths = _fit_widths(header, body, size, FONT, skip, min_widths)
+        if sum(widths) <= PORTRAIT_W or size <= smallest:
+            break
+        size -= 0.25
+    spare = max(0.0, PORTRAIT_W - sum(widths))
+    return [w + spare / len(widths) for w in widths], size
+
+
+def _recommendation_table(ctx: Layout) -> Table:
+    """Boom, radius, rated load, the recommended max slew speed shaper OFF and ON (deg/s
+    and % of the drive max) and what the unshaped slews showed, one row per chart cell."""
+    u, drive = ctx.units, ctx.drive_max
+    head0 = [f"boom ({u.length_unit})", f"radius ({u.length_unit})", f"rated load ({u.mass_unit}, gross)",
+             "shaper OFF", "", "shaper ON", "", "without the shaper, up to full speed"]
+    head1 = ["", "", "", "max slew speed", "% of max", "max slew speed", "% of max", ""]
+    body: list[list] = []
+    style: list = []
+    bold: list[tuple[tuple[int, int], tuple[int, int]]] = []
+    notes: set[int] = set()
+    for advice in ctx.advisory.rows:
+        row, i = advice.row, len(body) + 2
+        line: list = [fmt_length(row.boom_length_m, u), fmt_length(row.radius_m, u), fmt_mass(row.rated_load_kg, u)]
+        if advice.status is RowStatus.NOT_SIMULATED:
+            notes.add(len(body))
+            body.append(line + [_note_text(ctx, row)] + [""] * 4)
+            style += [("SPAN", (3, i), (-1, i)), ("BACKGROUND", (3, i), (-1, i), fill(Safety.NOT_SIMULATED))]
+            continue
+        for column, rec in ((3, advice.recommended_off_deg_s), (5, advice.recommended_on_deg_s)):
+            assert rec is not None
+            verdict = speed_safety(rec, drive)
+            if rec <= 0:
+                line += ["none safe:", "do not slew"]
+            else:
+                line += [fmt_speed(rec), fmt_percent(rec / drive)]
+            style.append(("BACKGROUND", (column, i), (column + 1, i), fill(verdict)))
+            if verdict is not Safety.SAFE:
+                bold.append(((column, i), (column + 1, i)))
+        verdict = row_safety(row, drive)
+        line.append(status_text(advice, drive))
+        style.append(("BACKGROUND", (7, i), (7, i), fill(verdict)))
+        if verdict is Safety.UNSAFE:
+            bold.append(((7, i), (7, i)))
+        body.append(line)
+    widths, size = _fit([head0, head1], body, notes, [36.0] * 7 + [80.0], 9.0, 7.5)
+    style += [("FONT", a, b, BOLD, size, size * 1.2) for a, b in bold]
+    head_st = ParagraphStyle("rh", fontName=BOLD, fontSize=size, leading=size * 1.2, alignment=1)
+    note_st = ParagraphStyle("rn", fontName=FONT, fontSize=size - 1.5, leading=(size - 1.5) * 1.15)
+    data = [[Paragraph(escape(t), head_st) for t in head0], [Paragraph(escape(t), head_st) for t in head1]]
+    for j, line in enumerate(body):
+        data.append(line[:3] + [Paragraph(escape(line[3]), note_st)] + line[4:] if j in notes else line)
+    style = [("SPAN", (3, 0), (4, 0)), ("SPAN", (5, 0), (6, 0)), ("SPAN", (0, 0), (0, 1)), ("SPAN", (1, 0), (1, 1)),
+             ("SPAN", (2, 0), (2, 1)), ("SPAN", (7, 0), (7, 1)), ("ALIGN", (7, 2), (7, -1), "CENTER"),
+             ("LINEAFTER", (2, 0), (2, -1), 1.2, colors.black), ("LINEAFTER", (4, 0), (4, -1), 1.2, colors.black),
+             ("LINEAFTER", (6, 0), (6, -1), 1.2, colors.black)] + style
+    return _table(data, widths, style, 2, size)
+
+
+def _details_table(ctx: Layout) -> Table:
+    """Per simulated configuration: the max safe speed without and with the shaper
+    (deg/s and rpm; '>=' = safe to the scan limit), and the peak swing and 90 deg time
+    of the slew at that speed."""
+    u, drive = ctx.units, ctx.drive_max
+    shaper = ctx.advisory.shaper.name.upper()
+    head0 = ["", "", "WITHOUT the shaper", "", "", f"WITH the shaper ({shaper})", "", ""]
+    head1 = [f"boom ({u.length_unit})", f"radius ({u.length_unit})", "max safe speed", "peak swing", "90 deg time",
+             "max safe speed", "peak swing", "90 deg time"]
+    body: list[list] = []
+    style: list = []
+    for advice in ctx.advisory.rows:
+        row = advice.row
+        if advice.status is RowStatus.NOT_SIMULATED:
+            continue
+        i = len(body) + 2
+        line: list = [fmt_length(row.boom_length_m, u), fmt_length(row.radius_m, u)]
+        for column, scan in ((2, row.unshaped), (5, row.shaped)):
+            assert scan is not None
+            line += [fmt_speed_rpm(scan.max_safe_speed_deg_s, scan.scan_limited), fmt_angle(scan.peak_swing_deg),
+                     fmt_seconds(scan.completion_time_s)]
+            verdict = speed_safety(min(scan.max_safe_speed_deg_s, drive), drive)
+            style.append(("BACKGROUND", (column, i), (column, i), fill(verdict)))
+        body.append(line)
+    widths, size = _fit([head0, head1], body, set(), [34.0] * 8, 8.0, 6.5)
+    head_st = ParagraphStyle("dh", fontName=BOLD, fontSize=size, leading=size * 1.2, alignment=1)
+    data = [[Paragraph(escape(t), head_st) for t in head0], [Paragraph(escape(t), head_st) for t in head1]] + body
+    style = [("SPAN", (0, 0), (1, 0)), ("SPAN", (2, 0), (4, 0)), ("SPAN", (5, 0), (7, 0)),
+             ("LINEAFTER", (1, 0), (1, -1), 1.2, colors.black), ("LINEAFTER", (4, 0), (4, -1), 1.2, colors.black)
+             ] + style
+    return _table(data, widths, style, 2, size)
+
+
+def _map_table(ctx: Layout) -> Table:
+    """Per simulated configuration: each failure-map slew (unshaped, at a fraction of the
+    drive max) with its minimum stability margin, and the margins of the slews at the max
+    safe speeds."""
+    u, env = ctx.units, ctx.envelope
+    fractions = sorted(env.settings.speed_fractions)
+    head0 = ["", "", "failure map: slews WITHOUT the shaper, result and min stability margin"] + [""] * (
+        len(fractions) - 1) + ["min stability margin at the max safe speed", ""]
+    head1 = [f"boom ({u.length_unit})", f"radius ({u.length_unit})"]
+    head1 += [f"at {fmt_percent(f)} = {fmt_speed(f * ctx.drive_max)}" for f in fractions]
+    head1 += ["without the shaper", "with the shaper"]
+    body: list[list] = []
+    style: list = []
+    n = len(fractions)
+    for advice in ctx.advisory.rows:
+        row = advice.row
+        if advice.status is RowStatus.NOT_SIMULATED or row.failure_map is None:
+            continue
+        i = len(body) + 2
+        line: list = [fmt_length(row.boom_length_m, u), fmt_length(row.radius_m, u)]
+        for j, f in enumerate(fractions):
+            point = row.failure_map[f"{f:g}"]
+            verdict = point_safety(point)
+            word = {Safety.UNSAFE: "TIPS", Safety.REDUCED: "lifts", Safety.SAFE: "ok"}[verdict]
+            line.append(word if point.tipped else f"{word} {fmt_fixed(point.min_stability_margin)}")
+            style.append(("BACKGROUND", (2 + j, i), (2 + j, i), fill(verdict)))
+        for scan in (row.unshaped, row.shaped):
+            assert scan is not None
+            line.append(fmt_fixed(scan.min_stability_margin))
+        body.append(line)
+    widths, size = _fit([head0, head1], body, set(), [40.0] * (4 + n), 8.0, 6.5)
+    head_st = ParagraphStyle("mh", fontName=BOLD, fontSize=size, leading=size * 1.2, alignment=1)
+    data = [[Paragraph(escape(t), head_st) for t in head0], [Paragraph(escape(t), head_st) for t in head1]] + body
+    style = [("SPAN", (0, 0), (1, 0)), ("SPAN", (2, 0), (1 + n, 0)), ("SPAN", (2 + n, 0), (3 + n, 0)),
+             ("ALIGN", (2, 2), (1 + n, -1), "CENTER"),
+             ("LINEAFTER", (1, 0), (1, -1), 1.2, colors.black),
+             ("LINEAFTER", (1 + n, 0), (1 + n, -1), 1.2, colors.black)] + style
+    return _table(data, widths, style, 2, size)
+
+
 def advisory_section(ctx: Layout) -> list:
-    """Section 2 of ``ctx``'s advisory: the slew-speed table and the envelope's figures."""
+    """Section 2 of ``ctx``'s advisory: the recommendation table, the failure map, the
+    details, and the figures per boom length."""
     st, u, env, drive = ctx.st, ctx.units, ctx.envelope, ctx.drive_max
     s = env.settings
     scan_top = s.scan_limit * drive
     story = [
-        NextPageTemplate("landscape"), PageBreak(),
-        p("2. Slew-speed advisory", st["h1"]),
-        p(f"For every simulated configuration the hanging load is the rated load of section 1 and the slew is"
-           f" {s.end_deg - s.start_deg:g} deg ({s.start_deg:g} -> {s.end_deg:g} deg), from rest to rest, with the"
-           f" drive's torque limit. <b>Max safe speed</b>: every commanded speed scanned up to it (steps of"
-           f" {escape(fmt_percent(s.scan_step))} of the drive max, refined to {escape(fmt_percent(s.resolution))})"
-           " was simulated without tip-over. Tip-over does not grow steadily with speed, so a speed above a failed"
-           f" one is never reported safe. <b>'&gt;='</b> means safe up to the scan limit"
-           f" ({escape(fmt_speed(scan_top))} = {s.scan_limit:g} x drive max): the true limit is higher. Peak swing"
-           " (rope angle from vertical) and the 90 deg completion time are those of the slew at the max safe"
-           " speed itself, which can be above the drive max.", st["body"]),
-        p(f"<b>Rule for the operator:</b> recommended max slew speed = min(max safe speed, drive max"
-           f" {escape(fmt_speed(drive))} = {escape(fmt_rpm(drive))}). Use the <b>shaping OFF</b> column when the"
-           " input shaper is off and the <b>shaping ON</b> column when it is on. A bold recommendation is below"
-           " the drive max. The result column says what the unshaped slews showed; the recommended speeds"
-           " already keep every row safe. Rows shaded red (<b>unshaped: tips at full speed</b>) are statically"
-           " safe at their rated load but tipped in the simulated slew at full speed without shaping: do not"
-           " slew them at full speed without the shaper. Rows shaded orange (<b>unshaped: tips below full"
-           " speed</b>) did not tip at full speed but did at a lower scanned speed (tip-over is not monotonic in"
-           " speed): there, too, keep to the recommended speed.", st["body"]),
-        _advisory_table(ctx),
+        KeepTogether([p("2. Slew-speed advisory", st["h1"]),
+        p(f"<b>Recommended max slew speed</b> = min(max safe speed, drive max {escape(fmt_speed(drive))} ="
+          f" {escape(fmt_rpm(drive))}), for a {s.end_deg - s.start_deg:g} deg slew from rest to rest at the rated"
+          " load of section 1. Use the <b>shaper OFF</b> columns when the input shaper is off and the <b>shaper"
+          " ON</b> columns when it is on; bold = below the drive max. The last column says what the slews"
+          " without the shaper showed at the tested speeds up to full speed; the recommended speeds already keep"
+          " every row safe. '% of max' = % of the drive max.", st["body"]),
+        _recommendation_table(ctx), Spacer(1, 3), colour_key(PORTRAIT_W, 7.5)]),
         Spacer(1, 8),
     ]
-    grid = FigureSlot("failure_map", ctx.sizes["failure_map"], LANDSCAPE_W, LANDSCAPE_H - 60, ctx.placements,
-                      max_scale=1.3, min_scale=0.9, reserve=40)
-    # not KeepTogether: it measures its content with unlimited height, so the slot could not shrink
-    story += [
-        CondPageBreak(grid.min_scale * grid.page_size[1] + grid.reserve + 24),
+    fractions = ", ".join(escape(fmt_percent(f)) for f in sorted(s.speed_fractions))
+    story.append(KeepTogether([
         p("Fig. 3a - failure map", st["h2"]),
-        grid,
-        p("Each cell: the rated load and the result of the unshaped slews at it at "
-           + ", ".join(escape(fmt_percent(f)) for f in s.speed_fractions)
-           + f" of the drive max ({escape(fmt_speed(drive))}). 'TIP x %' names the lowest of these speeds at"
-           " which it tipped; the fill repeats the word. 'ok' cells did not tip at any of them.", st["caption"]),
+        ctx.slot("failure_map", PORTRAIT_W, 330),
+        p(f"Each cell: the rated load, and the result of the slews without the shaper at {fractions} of the drive"
+          f" max ({escape(fmt_speed(drive))}): 'lifts x %' and 'TIPS x %' name the lowest of these speeds at"
+          " which a side of the carrier lifted and at which the crane tipped; 'TIPS &lt; 100 %' tipped in the"
+          " speed scan between them; 'ok': neither. The fill is the colour of the last column of the table"
+          " above.", st["caption"]),
+    ]))
+    story += [
+        CondPageBreak(200),
+        p("2.2 Details: max safe speeds", st["h2"]),
+        p(f"<b>Max safe speed</b>: every commanded speed scanned up to it (steps of {escape(fmt_percent(s.scan_step))}"
+          f" of the drive max, refined to {escape(fmt_percent(s.resolution))}) was simulated without tip-over."
+          " Tip-over does not grow steadily with speed, so a speed above a failed one is never reported safe."
+          f" <b>'&gt;='</b>: safe up to the scan limit ({escape(fmt_speed(scan_top))} = {s.scan_limit:g} x drive"
+          " max), the true limit is higher. Peak swing (rope angle from vertical) and the 90 deg completion time"
+          " are those of the slew at the max safe speed itself, which can be above the drive max. Green: at or"
+          " above the drive max; amber: below it.", st["small"]),
+        _details_table(ctx),
+        Spacer(1, 8),
+        CondPageBreak(160),
+        p("2.3 Details: failure-map slews and stability margins", st["h2"]),
+        p("Stability margin: the ground reaction's centre of pressure to the nearest tipping line, relative to"
+          " the crane at rest (1 = as at rest, 0 = on the tipping line: a side of the carrier lifts). Red: tipped;"
+          " amber: a side lifted, the crane did not tip; green: neither.", st["small"]),
+        _map_table(ctx),
     ]
-    story += [NextPageTemplate("portrait"), PageBreak(), p("2.2 Dynamic limits per boom length (Fig. 4)", st["h1"])]
-    lengths = env.simulated_lengths
-    for i, length in enumerate(lengths):
-        if i:
-            story.append(PageBreak())
-        story.append(KeepTogether([
-            p(f"Boom {escape(fmt_length(length, u))}", st["h2"]),
-            ctx.slot(f"fig4_{length!r}", PORTRAIT_W, PORTRAIT_H - 90),
-            p("Top: max safe slew speed per radius, unshaped and shaped, against the drive max (triangles: safe"
-               " to the scan limit, the true limit is higher). Middle and bottom: peak swing and 90 deg completion"
-               " time of the slew at that speed.", st["caption"]),
-        ]))
-    story += [PageBreak(), p("2.3 Shaped vs unshaped per boom length (Fig. 7)", st["h1"])]
-    for length in lengths:
-        story.append(KeepTogether([
-            p(f"Boom {escape(fmt_length(length, u))}", st["h2"]),
-            ctx.slot(f"fig7_{length!r}", PORTRAIT_W, (PORTRAIT_H - 110) / 2),
-            p("Bars: max safe slew speed, unshaped and shaped (dotted: safe up to the scan limit). Above the"
-               " bars: the change of the 90 deg completion time with shaping, each at its own max safe speed"
-               " (negative = shaping is faster).", st["caption"]),
-        ]))
+    story.append(CondPageBreak(250))
+    for k, length in enumerate(env.simulated_lengths):
+        name = escape(fmt_length(length, u))
+        story += [
+            KeepTogether(([p("2.4 Dynamic limits and shaped vs unshaped, per boom length", st["h1"])] if k == 0 else [])
+                         + [p(f"Boom {name}", st["h2"]),
+                            ctx.slot(f"fig4_{length!r}", PORTRAIT_W, 350, min_scale=0.75, reserve=40),
+                            p(f"Fig. 4, boom {name}. Top: max safe slew speed per radius without (purple) and with"
+                              " (blue) the shaper, against the drive max (triangles: safe to the scan limit, the"
+                              " true limit is higher). Middle and bottom: peak swing and 90 deg completion time of"
+                              " the slew at that speed.", st["caption"])]),
+            KeepTogether([
+                ctx.slot(f"fig7_{length!r}", PORTRAIT_W, 245, min_scale=0.75, reserve=40),
+                p(f"Fig. 7, boom {name}. Bars: max safe slew speed without and with the shaper (dotted: safe up to"
+                  " the scan limit). Above the bars: the 90 deg completion time with the shaper compared with"
+                  " without it, each at its own max safe speed: 'x % longer' = the shaped slew takes x % more"
+                  " time (slower), 'x % shorter' = it is done sooner.", st["caption"]),
+            ]),
+        ]
     return story
-
-

@@ -29,7 +29,8 @@ if TYPE_CHECKING:
     from ..crane import Crane
     from ..envelope import Envelope
 
-__all__ = ["FigureSlot", "Layout", "Doc", "build_pdf", "kv_table", "mono", "p", "overlay", "styles", "FOOTER_NOTE"]
+__all__ = ["FigureSlot", "Layout", "Doc", "build_pdf", "kv_table", "mono", "p", "overlay", "styles", "FOOTER_NOTE",
+           "fill", "colour_key"]
 
 FOOTER_NOTE = "advisory - manufacturer's chart governs"
 
@@ -49,10 +50,35 @@ FONT = "Helvetica"
 BOLD = "Helvetica-Bold"
 MONO = "Courier"
 
-UNSAFE_FILL = colors.HexColor("#f6c9c9")  # statically safe, dynamically unsafe at full speed
-LOWER_FILL = colors.HexColor("#fde3bf")  # safe at full speed, but tipped at a lower scanned speed
 HEADER_FILL = colors.HexColor("#e4e8ee")
 GRID = colors.HexColor("#9aa3ad")
+
+
+def fill(verdict: plots.Safety) -> colors.Color:
+    """The table background of ``verdict``: the figures' colour (:data:`crane_advisor.plots.SAFETY`)."""
+    return colors.HexColor(plots.SAFETY[verdict].fill)
+
+
+UNSAFE_FILL = fill(plots.Safety.UNSAFE)
+
+
+def colour_key(width: float, size: float = 8.5) -> Table:
+    """The legend of the colour language: one swatch and its meaning per colour, on one
+    line, ``width`` pt wide, text of ``size`` pt."""
+    st = ParagraphStyle("key", fontName=FONT, fontSize=size, leading=size * 1.2)
+    cells, widths, style = [], [], []
+    for i, (verdict, mark) in enumerate(plots.SAFETY.items()):
+        cells.append(Paragraph(f"<b>{escape(mark.name)}</b> = {escape(mark.meaning)}", st))
+        widths.append(width / len(plots.SAFETY))
+        style.append(("BACKGROUND", (i, 0), (i, 0), fill(verdict)))
+    table = Table([cells], colWidths=widths, hAlign="LEFT")
+    table.setStyle(TableStyle(style + [
+        ("GRID", (0, 0), (-1, -1), 0.4, GRID),
+        ("VALIGN", (0, 0), (-1, -1), "MIDDLE"),
+        ("TOPPADDING", (0, 0), (-1, -1), 2.5),
+        ("BOTTOMPADDING", (0, 0), (-1, -1), 3),
+    ]))
+    return table
 
 
 def styles() -> dict[str, ParagraphStyle]:
@@ -191,9 +217,12 @@ class Layout:
         self.figures[key] = plots.figure_bytes(fig, "pdf")
         self.sizes[key] = _page_size(self.figures[key])
 
-    def slot(self, key: str, max_width: float, max_height: float) -> "FigureSlot":
-        """A slot for figure ``key`` scaled to fit ``max_width`` x ``max_height`` pt."""
-        return FigureSlot(key, self.sizes[key], max_width, max_height, self.placements)
+    def slot(self, key: str, max_width: float, max_height: float, min_scale: float | None = None,
+             reserve: float = 0.0) -> "FigureSlot":
+        """A slot for figure ``key`` scaled to fit ``max_width`` x ``max_height`` pt; with
+        ``min_scale`` it shrinks down to that scale to fit the frame minus ``reserve`` pt."""
+        return FigureSlot(key, self.sizes[key], max_width, max_height, self.placements, min_scale=min_scale,
+                          reserve=reserve)
 
 
 # --------------------------------------------------------------------------- layout
