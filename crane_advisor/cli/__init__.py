@@ -17,7 +17,7 @@ import typer
 
 from .. import __version__
 from ..errors import CraneAdvisorError
-from . import calibrate, chart, envelope, lift, options, shaping, simulate
+from . import calibrate, chart, envelope, lift, options, shaping, simulate, trials
 
 __all__ = ["app", "main", "run"]
 
@@ -53,7 +53,8 @@ def _root(
 
 
 for _command in (chart.validate, chart.chart, shaping.shaper, shaping.shape, simulate.simulate,
-                 shaping.similarity, envelope.envelope, envelope.report, lift.lift, calibrate.calibrate):
+                 shaping.similarity, envelope.envelope, envelope.report, lift.lift, calibrate.calibrate,
+                 trials.trials, trials.drive):
     app.command()(_command)
 
 

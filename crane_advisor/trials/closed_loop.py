@@ -1,0 +1,540 @@
+"""One operator trial in closed loop, and its open-loop re-simulation.
+
+The operator (:mod:`.operator`) acts every physics step on what they perceive of a
+running simulation; their lever goes through the drive (:class:`.joystick.SlewDrive`,
+shaped or not) to a slew-rate reference, which is recorded step by step. The result
+reported is **not** that of the closed loop but of re-simulating the recorded profile
+open-loop through :func:`crane_advisor.engines.simulate` with a ``profile`` command, so
+``crane-advisor simulate SPEC ... --command profile --profile FILE`` on a saved profile
+gives the same verdict and swing by construction.
+
+* PyBullet: the world is built and stepped exactly as
+  :meth:`crane_advisor.engines.bullet.BulletWorld.run` does (same build, same settle
+  steps, same motor calls; reading the state does not change it), so the closed loop and
+  an open-loop ``BulletWorld.run`` of its profile are the same simulation, bit for bit (a
+  test). The registry re-runs a slew whose margin came near a verdict's threshold at a
+  finer step; then the reported result is that refined run's, which the operator did not
+  see step for step.
+* Reduced-order model: its numba integrator runs a whole slew at once, so the closed loop
+  steps a copy of its drive and load equations (:func:`pendulum_step`, same operations in
+  the same order); the carrier's rocking does not act back on them in that model.
+
+Rates go into the plant as ``radians(rate_deg_s)`` of the recorded deg/s value, which is
+what the re-simulation does with the profile, so the two see the same numbers.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Protocol
+
+import numba
+import numpy as np
+
+from ..commands import CommandKind
+from ..shapers import ShaperType, design, digitize_dt
+from ..slewing import TIP_TILT_DEG, SlewCase, SlewModel, SlewResult, slew_model, swing_components
+from .course import Course, count_contacts, payload_positions
+from .joystick import SlewDrive
+from .operator import Operator, OperatorParams, Perception, adapted_gain
+
+if TYPE_CHECKING:
+    from ..crane import Crane
+
+__all__ = ["Plant", "BulletPlant", "PendulumPlant", "pendulum_step", "ClosedLoopRun", "TrialOutcome",
+           "make_drive", "run_closed_loop", "profile_case", "evaluate", "run_trial", "profile_csv"]
+
+
+class Plant(Protocol):
+    """A simulation stepped one control step at a time."""
+
+    time_s: float
+    tipped: bool
+
+    def step(self, rate: float) -> None:
+        """Advance one step with the slew-rate reference ``rate`` (rad/s)."""
+        ...
+
+    def state(self) -> tuple[float, float, tuple[float, float, float]]:
+        """Slew angle (rad), slew rate (rad/s) and rope vector tip -> load (m)."""
+        ...
+
+
+class BulletPlant:
+    """A PyBullet world built and stepped as :meth:`BulletWorld.run` steps it.
+
+    Parameters
+    ----------
+    world : BulletWorld
+        An open world (DIRECT or GUI); it is rebuilt here.
+    model : SlewModel
+        The case's model.
+    start_deg : float
+        Slew angle at the start, deg.
+    """
+
+    def __init__(self, world: Any, model: SlewModel, start_deg: float) -> None:
+        from ..engines.bullet import SETTLE_S, pb
+
+        self.pb = pb
+        self.world = world
+        self.model = model
+        self.body = world.build(model, math.radians(start_deg))
+        self.client = world.client
+        self.torque = model.crane.drive.max_torque_n_m
+        self.wind = model.wind_force
+        for _ in range(int(round(SETTLE_S / model.dt))):
+            if self.wind:
+                world.push(self.wind)
+            pb.stepSimulation(physicsClientId=self.client)
+        self.last = 0.0
+        self.time_s = 0.0
+        self.steps = 0
+        self.tipped = False
+        self._tip_cos = math.cos(math.radians(TIP_TILT_DEG))
+
+    def step(self, rate: float) -> None:
+        """Advance one step with the slew-rate reference ``rate`` (rad/s)."""
+        pb, c = self.pb, self.client
+        ramp_step = getattr(self.model, "ramp", math.inf) * self.model.dt
+        if math.isfinite(ramp_step):  # the spec's control ramp, as BulletWorld.run applies it
+            now = pb.getJointState(self.body, 0, physicsClientId=c)[1]
+            rate = self.last + min(max(rate - self.last, -ramp_step), ramp_step)
+            rate = min(max(rate, now - ramp_step), now + ramp_step)
+        if rate != self.last:
+            pb.setJointMotorControl2(self.body, 0, pb.VELOCITY_CONTROL, targetVelocity=rate, force=self.torque,
+                                     physicsClientId=c)
+            self.last = rate
+        if self.wind:
+            self.world.push(self.wind)
+        pb.stepSimulation(physicsClientId=c)
+        self.steps += 1
+        self.time_s = self.steps * self.model.dt
+        _, (qx, qy, _, _) = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
+        if 1.0 - 2.0 * (qx * qx + qy * qy) < self._tip_cos:
+            self.tipped = True
+
+    def state(self) -> tuple[float, float, tuple[float, float, float]]:
+        """Slew angle (rad), slew rate (rad/s) and rope vector tip -> load (m)."""
+        pb, c = self.pb, self.client
+        angle, speed, _, _ = pb.getJointState(self.body, 0, physicsClientId=c)
+        payload = pb.getLinkState(self.body, 1, physicsClientId=c)
+        load, tip = payload[0], payload[4]
+        return angle, speed, (load[0] - tip[0], load[1] - tip[1], load[2] - tip[2])
+
+
+@numba.njit(cache=True)
+def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float, tau: float, alpha: float,
+                omega: float, acc: float, radius: float, height: float, rope: float,
+                g: float, wind: float) -> tuple[float, float, float]:
+    a = alpha + omega * tau + 0.5 * acc * tau * tau
+    w = omega + acc * tau
+    ca, sa = math.cos(a), math.sin(a)
+    qx, qy = radius * ca, radius * sa
+    qdx, qdy = -radius * w * sa, radius * w * ca
+    qddx = -radius * w * w * ca - radius * acc * sa
+    qddy = -radius * w * w * sa + radius * acc * ca
+    rx, ry, rz = px - qx, py - qy, pz - height
+    wx, wy, wz = vx - qdx, vy - qdy, vz
+    fx, fy = wind * ca, wind * sa
+    k = (rx * (fx - qddx) + ry * (fy - qddy) + rz * (-g) + wx * wx + wy * wy + wz * wz) / (rope * rope)
+    return (fx - k * rx, fy - k * ry, -g - k * rz)
+
+
+@numba.njit(cache=True)
+def pendulum_step(s: np.ndarray, rate: float, dt: float, radius: float, height: float, rope: float, load: float,
+                  g: float, inertia: float, tau_max: float, wind: float) -> None:
+    """One step of the reduced-order engine's drive and load (the equations and the order
+    of operations of :mod:`crane_advisor.engines.pendulum`), in place.
+
+    Parameters
+    ----------
+    s : numpy.ndarray
+        State ``[alpha, omega, px, py, pz, vx, vy, vz]``: slew angle (rad) and rate (rad/s),
+        load position (m) and velocity (m/s).
+    rate : float
+        Slew-rate reference, rad/s.
+    dt : float
+        Step, s.
+    radius, height, rope : float
+        Boom-tip radius and height, rope length, m.
+    load : float
+        kg.
+    g : float
+        m/s^2.
+    inertia : float
+        Slewing inertia without the load, kg m^2.
+    tau_max : float
+        Drive torque limit, N m.
+    wind : float
+        Wind acceleration of the load, m/s^2, radially outward.
+    """
+    alpha, omega = s[0], s[1]
+    px, py, pz, vx, vy, vz = s[2], s[3], s[4], s[5], s[6], s[7]
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    qx, qy = radius * ca, radius * sa
+    qdx, qdy = -radius * omega * sa, radius * omega * ca
+    rx, ry, rz = px - qx, py - qy, pz - height
+    wx, wy, wz = vx - qdx, vy - qdy, vz
+    qddx, qddy = -radius * omega * omega * ca, -radius * omega * omega * sa
+    lam = load / rope * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
+                         + wx * wx + wy * wy + wz * wz)
+    fx, fy = lam * rx / rope, lam * ry / rope
+    tau_rope = qx * fy - qy * fx
+    needed = inertia * (rate - omega) / dt - tau_rope
+    tau = min(max(needed, -tau_max), tau_max)
+    acc = (tau + tau_rope) / inertia
+    h = 0.5 * dt
+    a1 = _load_accel(px, py, pz, vx, vy, vz, 0.0, alpha, omega, acc, radius, height, rope, g, wind)
+    x2, y2, z2 = px + h * vx, py + h * vy, pz + h * vz
+    u2, v2, w2 = vx + h * a1[0], vy + h * a1[1], vz + h * a1[2]
+    a2 = _load_accel(x2, y2, z2, u2, v2, w2, h, alpha, omega, acc, radius, height, rope, g, wind)
+    x3, y3, z3 = px + h * u2, py + h * v2, pz + h * w2
+    u3, v3, w3 = vx + h * a2[0], vy + h * a2[1], vz + h * a2[2]
+    a3 = _load_accel(x3, y3, z3, u3, v3, w3, h, alpha, omega, acc, radius, height, rope, g, wind)
+    x4, y4, z4 = px + dt * u3, py + dt * v3, pz + dt * w3
+    u4, v4, w4 = vx + dt * a3[0], vy + dt * a3[1], vz + dt * a3[2]
+    a4 = _load_accel(x4, y4, z4, u4, v4, w4, dt, alpha, omega, acc, radius, height, rope, g, wind)
+    sixth = dt / 6.0
+    px += sixth * (vx + 2.0 * u2 + 2.0 * u3 + u4)
+    py += sixth * (vy + 2.0 * v2 + 2.0 * v3 + v4)
+    pz += sixth * (vz + 2.0 * w2 + 2.0 * w3 + w4)
+    vx += sixth * (a1[0] + 2.0 * a2[0] + 2.0 * a3[0] + a4[0])
+    vy += sixth * (a1[1] + 2.0 * a2[1] + 2.0 * a3[1] + a4[1])
+    vz += sixth * (a1[2] + 2.0 * a2[2] + 2.0 * a3[2] + a4[2])
+    alpha = alpha + omega * dt + 0.5 * acc * dt * dt
+    omega = omega + acc * dt
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    qx, qy = radius * ca, radius * sa
+    qdx, qdy = -radius * omega * sa, radius * omega * ca
+    rx, ry, rz = px - qx, py - qy, pz - height
+    scale = rope / math.sqrt(rx * rx + ry * ry + rz * rz)
+    rx, ry, rz = rx * scale, ry * scale, rz * scale
+    wx, wy, wz = vx - qdx, vy - qdy, vz
+    radial = (wx * rx + wy * ry + wz * rz) / (rope * rope)
+    wx, wy, wz = wx - radial * rx, wy - radial * ry, wz - radial * rz
+    s[0], s[1] = alpha, omega
+    s[2], s[3], s[4] = qx + rx, qy + ry, height + rz
+    s[5], s[6], s[7] = qdx + wx, qdy + wy, wz
+
+
+class PendulumPlant:
+    """The reduced-order engine's drive and load, stepped (no tip-over detection: the
+    re-simulation gives the verdict).
+
+    Parameters
+    ----------
+    model : SlewModel
+        The case's model.
+    start_deg : float
+        Slew angle at the start, deg.
+    """
+
+    def __init__(self, model: SlewModel, start_deg: float) -> None:
+        self.model = model
+        alpha = math.radians(start_deg)
+        wind = model.wind_force / model.load
+        lean = math.atan2(wind, model.crane.gravity)
+        reach = model.pose.radius + model.rope_length * math.sin(lean)
+        self.s = np.array([alpha, 0.0, reach * math.cos(alpha), reach * math.sin(alpha),
+                           model.pose.tip_z - model.rope_length * math.cos(lean), 0.0, 0.0, 0.0])
+        self.args = (model.dt, model.pose.radius, model.pose.tip_z, model.rope_length, model.load,
+                     model.crane.gravity, model.slew_inertia, model.crane.drive.max_torque_n_m, wind)
+        self.time_s = 0.0
+        self.steps = 0
+        self.tipped = False
+
+    def step(self, rate: float) -> None:
+        """Advance one step with the slew-rate reference ``rate`` (rad/s)."""
+        pendulum_step(self.s, rate, *self.args)
+        self.steps += 1
+        self.time_s = self.steps * self.model.dt
+
+    def state(self) -> tuple[float, float, tuple[float, float, float]]:
+        """Slew angle (rad), slew rate (rad/s) and rope vector tip -> load (m)."""
+        s, radius = self.s, self.model.pose.radius
+        qx, qy = radius * math.cos(s[0]), radius * math.sin(s[0])
+        return float(s[0]), float(s[1]), (float(s[2] - qx), float(s[3] - qy), float(s[4] - self.model.pose.tip_z))
+
+
+@dataclass
+class ClosedLoopRun:
+    """What one closed-loop trial recorded.
+
+    Parameters
+    ----------
+    dt : float
+        Step, s.
+    rates_deg_s : list of float
+        The slew-rate reference of each step, deg/s (sample k over [k dt, (k+1) dt)).
+    sticks : list of float
+        The lever of each step.
+    swing_deg : list of float
+        The rope's inclination the plant had after each step, deg.
+    done : bool
+        The operator finished (let go of the lever) before the time limit.
+    timed_out : bool
+        The time limit ended the trial.
+    tipped : bool
+        The closed-loop plant tipped (PyBullet only).
+    """
+
+    dt: float
+    rates_deg_s: list[float] = field(default_factory=list)
+    sticks: list[float] = field(default_factory=list)
+    swing_deg: list[float] = field(default_factory=list)
+    done: bool = False
+    timed_out: bool = False
+    tipped: bool = False
+
+    def profile(self) -> tuple[tuple[float, float], ...]:
+        """The profile as ``(time s, rate deg/s)`` pairs, times ``k dt`` exactly as the
+        re-simulation's grid has them."""
+        times = np.arange(len(self.rates_deg_s)) * self.dt
+        return tuple((float(t), float(r)) for t, r in zip(times, self.rates_deg_s, strict=True))
+
+
+def profile_csv(profile: tuple[tuple[float, float], ...]) -> str:
+    """A profile as the CSV :func:`crane_advisor.profiles.read_slew_profile` reads, exactly.
+
+    Parameters
+    ----------
+    profile : tuple of (float, float)
+        ``(time s, slew rate deg/s)`` pairs.
+
+    Returns
+    -------
+    str
+        ``time_s,slew_rate_deg_s`` rows, every float written with ``repr``.
+
+    Examples
+    --------
+    >>> print(profile_csv(((0.0, 1.5), (0.25, 0.0))), end="")
+    time_s,slew_rate_deg_s
+    0.0,1.5
+    0.25,0.0
+    """
+    return "time_s,slew_rate_deg_s\n" + "".join(f"{t!r},{r!r}\n" for t, r in profile)
+
+
+def make_drive(model: SlewModel, shaped: bool, shaper_params: dict[str, float] | None = None) -> SlewDrive:
+    """The drive of a trial: the lever's demand ramped at ``model.eta``, through the MUMZV
+    shaper for the rope when ``shaped``.
+
+    Parameters
+    ----------
+    model : SlewModel
+        The case's model (eta, omega_n, dt, the drive max).
+    shaped : bool
+        Shaper on.
+    shaper_params : dict, optional
+        MUMZV parameters (default: its defaults, D_L = 0.3).
+
+    Returns
+    -------
+    SlewDrive
+    """
+    shaper = digitize_dt(design(ShaperType.MUMZV, model.omega_n, **(shaper_params or {})), model.dt)
+    return SlewDrive(model.eta, math.radians(model.crane.drive.max_speed_deg_s), model.dt, shaper, shaped)
+
+
+def _perception(plant: Plant, previous: tuple[float, float] | None, direction: float, target: float,
+                dt: float) -> tuple[Perception, tuple[float, float], float]:
+    angle, speed, rope = plant.state()
+    tangential, radial, total = swing_components(np.array([rope]), np.array([angle]))
+    along, across = direction * float(tangential[0]), float(radial[0])
+    d_along, d_across = (0.0, 0.0) if previous is None else ((along - previous[0]) / dt, (across - previous[1]) / dt)
+    seen = Perception(direction * (target - angle), direction * speed, along, across, d_along, d_across)
+    return seen, (along, across), math.degrees(float(total[0]))
+
+
+def run_closed_loop(plant: Plant, operator: Operator, drive: SlewDrive, course: Course) -> ClosedLoopRun:
+    """Run one trial: each step the operator perceives the plant, moves the lever, the
+    drive makes the rate reference, the plant steps; until the operator is done (or the
+    time limit passes, or the plant tips) and the drive has come to an exact stop.
+
+    Parameters
+    ----------
+    plant : Plant
+        The simulation, at the start of the slew.
+    operator : Operator
+        The participant, for this trial.
+    drive : SlewDrive
+        The drive, shaped or not.
+    course : Course
+        The task.
+
+    Returns
+    -------
+    ClosedLoopRun
+    """
+    dt = drive.dt
+    run = ClosedLoopRun(dt)
+    target = math.radians(course.target_deg)
+    direction = course.direction
+    previous = None
+    still = 0  # steps with the lever let go and the rate exactly 0
+    limit_steps = int(math.ceil(course.time_limit_s / dt))
+    while True:
+        seen, previous, _ = _perception(plant, previous, direction, target, dt)
+        if run.timed_out:
+            stick = 0.0
+        else:
+            stick = operator.step(seen)
+        rate_deg = math.degrees(drive.step(stick))
+        run.sticks.append(stick)
+        run.rates_deg_s.append(rate_deg)
+        plant.step(math.radians(rate_deg))
+        _, _, swing = _perception(plant, previous, direction, target, dt)
+        run.swing_deg.append(swing)
+        if plant.tipped:
+            run.tipped = True
+            break
+        let_go = operator.done or run.timed_out
+        still = still + 1 if (let_go and stick == 0.0 and drive.ramp == 0.0 and rate_deg == 0.0) else 0
+        if still >= drive.span_steps:
+            break
+        if len(run.rates_deg_s) >= limit_steps and not operator.done:
+            run.timed_out = True
+        if len(run.rates_deg_s) >= 2 * limit_steps:  # cannot happen: the let-go drive stops within its span
+            break
+    run.done = operator.done
+    return run
+
+
+def profile_case(crane: "Crane", base: SlewCase, profile: tuple[tuple[float, float], ...]) -> SlewCase:
+    """The open-loop case of a recorded profile, as ``simulate --command profile`` builds it.
+
+    Parameters
+    ----------
+    crane : Crane
+        The crane.
+    base : SlewCase
+        The trial's case (cell, load, slew angles, speed = the drive max).
+    profile : tuple of (float, float)
+        ``(time s, rate deg/s)``.
+
+    Returns
+    -------
+    SlewCase
+    """
+    return base.with_(command=CommandKind.PROFILE, profile=profile)
+
+
+@dataclass(frozen=True)
+class TrialOutcome:
+    """The metrics of one trial, from the re-simulated profile.
+
+    Parameters
+    ----------
+    peak_swing_deg : float
+        Largest rope inclination, deg.
+    collisions : int
+        Contacts with the posts.
+    completion_time_s : float or None
+        From the first lever sample until the boom is within the target tolerance and the
+        swing along the path (tangential) within the settle limit for the rest of the
+        record, s; None if that never happens or the crane tipped.
+    tipped : bool
+        The crane tipped over.
+    contacts : tuple
+        ``(obstacle name, time s)`` of each contact.
+    """
+
+    peak_swing_deg: float
+    collisions: int
+    completion_time_s: float | None
+    tipped: bool
+    contacts: tuple[tuple[str, float], ...]
+
+
+def evaluate(result: SlewResult, model: SlewModel, course: Course) -> TrialOutcome:
+    """The trial's metrics from a re-simulation kept with its trace.
+
+    Parameters
+    ----------
+    result : SlewResult
+        With ``trace``.
+    model : SlewModel
+        Its model.
+    course : Course
+        The task and posts.
+
+    Returns
+    -------
+    TrialOutcome
+    """
+    trace = result.trace
+    assert trace is not None
+    x, y = payload_positions(trace, model)
+    contacts = count_contacts(trace.time, x, y, course)
+    completion = None
+    if not result.tipped:
+        ok = (np.abs(np.degrees(trace.slew_angle) - course.target_deg) <= course.target_tolerance_deg) & (
+            np.degrees(np.abs(trace.swing_tangential)) <= course.settle_swing_deg)
+        if ok[-1]:
+            bad = np.nonzero(~ok)[0]
+            first = 0 if bad.size == 0 else int(bad[-1]) + 1
+            completion = float(trace.time[first])
+    return TrialOutcome(result.peak_swing_deg, len(contacts), completion, result.tipped,
+                        tuple((c.name, c.time_s) for c in contacts))
+
+
+def run_trial(crane: "Crane", base: SlewCase, course: Course, params: OperatorParams, shaped: bool,
+              rng: np.random.Generator, engine: str,
+              world: Any = None) -> tuple[ClosedLoopRun, SlewResult, TrialOutcome]:
+    """One trial: closed loop, re-simulation of its profile, metrics.
+
+    Parameters
+    ----------
+    crane : Crane
+        The crane.
+    base : SlewCase
+        The cell, load and slew angles (its command is ignored).
+    course : Course
+        The task and posts.
+    params : OperatorParams
+        The participant.
+    shaped : bool
+        The lever goes through the MUMZV shaper.
+    rng : numpy.random.Generator
+        The trial's noise stream.
+    engine : str
+        ``pybullet`` or ``pendulum``.
+    world : BulletWorld, optional
+        An open PyBullet world to reuse (PyBullet only; default: a new one).
+
+    Returns
+    -------
+    run : ClosedLoopRun
+    result : SlewResult
+        Of the re-simulation through :func:`crane_advisor.engines.simulate` (the registry
+        ``simulate --command profile`` uses, so a verdict near its threshold is refined the
+        same way), with its trace.
+    outcome : TrialOutcome
+    """
+    from ..engines import Engine, open_simulator, simulate
+
+    engine = Engine(engine)
+    model = slew_model(crane, base.with_(command=CommandKind.UNSHAPED))
+    drive = make_drive(model, shaped, dict(base.shaper_params))
+    adaptation = adapted_gain(params, drive.shaper if shaped else None)
+    operator = Operator(params, model.dt, math.radians(crane.drive.max_speed_deg_s), model.omega_n,
+                        model.rope_length, model.pose.tip_r, math.radians(course.target_tolerance_deg),
+                        math.radians(course.settle_swing_deg), rng, course.direction, adaptation)
+    own = None
+    if engine is Engine.PYBULLET:
+        if world is None:
+            own = world = open_simulator(Engine.PYBULLET)
+        plant: Plant = BulletPlant(world, model, base.start_deg)
+    else:
+        plant = PendulumPlant(model, base.start_deg)
+    try:
+        run = run_closed_loop(plant, operator, drive, course)
+        case = profile_case(crane, base, run.profile())
+    finally:
+        if own is not None:
+            own.close()
+    result = simulate(crane, case, engine, keep_trace=True)
+    return run, result, evaluate(result, slew_model(crane, case), course)
