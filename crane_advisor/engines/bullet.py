@@ -178,21 +178,72 @@ class BulletWorld:
         pb.applyExternalForce(self.body, 1, [force * math.cos(angle), force * math.sin(angle), 0.0], centre,
                               pb.WORLD_FRAME, physicsClientId=c)
 
+    # -- stepping (shared by run() and any closed loop) -------------------------------
+
+    def start(self, model: SlewModel, start_angle: float) -> int:
+        """Build the world for ``model`` with the boom at ``start_angle`` rad and let the
+        carrier settle on its pads for SETTLE_S, drive holding; returns the body id. Then
+        :meth:`step` the slew."""
+        body = self.build(model, start_angle)
+        self.model = model
+        self.target = 0.0
+        for _ in range(int(round(SETTLE_S / model.dt))):
+            if model.wind_force:
+                self.push(model.wind_force)
+            pb.stepSimulation(physicsClientId=self.client)
+        return body
+
+    def step(self, rate: float) -> None:
+        """One physics step with the slew-rate reference ``rate`` (rad/s).
+
+        With the controls' ramp the drive's target moves ramp x dt per step at most from
+        the last target, and never more than that from the current rate (a drive that fell
+        behind does not catch up faster); the servo lands within 0.02 deg/s of each target.
+        """
+        c, model = self.client, self.model
+        ramp_step = model.ramp * model.dt
+        if math.isfinite(ramp_step):
+            now = pb.getJointState(self.body, 0, physicsClientId=c)[1]
+            rate = self.target + min(max(rate - self.target, -ramp_step), ramp_step)
+            rate = min(max(rate, now - ramp_step), now + ramp_step)
+        if rate != self.target:
+            pb.setJointMotorControl2(self.body, 0, pb.VELOCITY_CONTROL, targetVelocity=rate,
+                                     force=model.crane.drive.max_torque_n_m, physicsClientId=c)
+            self.target = rate
+        if model.wind_force:
+            self.push(model.wind_force)
+        pb.stepSimulation(physicsClientId=c)
+
+    def ground_reaction(self) -> tuple[float, float, float]:
+        """The pad contacts' total vertical force (N) and its moments (N m) about the y and x
+        axes as sums of force x position: (F_z, sum F_z x, sum F_z y)."""
+        fz = fx = fy = 0.0
+        for contact in pb.getContactPoints(self.body, self.ground, -1, -1, physicsClientId=self.client):
+            force = contact[9]
+            if force > 0.0 and contact[8] <= 0.0:
+                fz += force
+                fx += force * contact[6][0]
+                fy += force * contact[6][1]
+        return fz, fx, fy
+
+    def observe(self) -> tuple[float, float, float, tuple[float, float, float], tuple[float, float]]:
+        """Slew angle (rad), rate (rad/s), drive torque (N m), rope vector tip -> load (m)
+        and the carrier orientation's (qx, qy) quaternion parts."""
+        c = self.client
+        angle, speed, _, applied = pb.getJointState(self.body, 0, physicsClientId=c)
+        payload = pb.getLinkState(self.body, 1, physicsClientId=c)
+        _, (qx, qy, _, _) = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
+        load_pos, tip_pos = payload[0], payload[4]
+        rope = (load_pos[0] - tip_pos[0], load_pos[1] - tip_pos[1], load_pos[2] - tip_pos[2])
+        return angle, speed, applied, rope, (qx, qy)
+
     # -- one slew ---------------------------------------------------------------------
 
     def run(self, crane: Crane, case: SlewCase, keep_trace: bool = False) -> SlewResult:
         """Simulate one slew (the world is rebuilt for it)."""
         model = slew_model(crane, case)
         command = build_command(case, model)
-        c = self.client
-        body = self.build(model, math.radians(case.start_deg))
-        torque = crane.drive.max_torque_n_m
-        wind = model.wind_force
-        for _ in range(int(round(SETTLE_S / model.dt))):
-            if wind:
-                self.push(wind)
-            pb.stepSimulation(physicsClientId=c)
-
+        self.start(model, math.radians(case.start_deg))
         n_command = len(command.rate)
         n_total = n_command + int(math.ceil(model.settle_time / model.dt))
         rates = command.rate.tolist() + [0.0] * (n_total - n_command)
@@ -200,48 +251,19 @@ class BulletWorld:
         rec = np.empty((n_total // every + 1, 12))
         tip_cos = math.cos(math.radians(TIP_TILT_DEG))
         tip_index = None
-        last = 0.0
-        ground = self.ground
         n = 0
         fz = fx = fy = 0.0
         steps = 0
-        ramp_step = model.ramp * model.dt
-        ramped = math.isfinite(ramp_step)
         for k in range(n_total):
-            rate = rates[k]
-            if ramped:
-                # the controls' ramp: ramp x dt per step from the last target, and never more
-                # than that from the current rate (a drive that fell behind does not catch up
-                # faster); the servo lands within 0.02 deg/s of each target
-                now = pb.getJointState(body, 0, physicsClientId=c)[1]
-                rate = last + min(max(rate - last, -ramp_step), ramp_step)
-                rate = min(max(rate, now - ramp_step), now + ramp_step)
-            if rate != last:
-                pb.setJointMotorControl2(body, 0, pb.VELOCITY_CONTROL, targetVelocity=rate, force=torque,
-                                         physicsClientId=c)
-                last = rate
-            if wind:
-                self.push(wind)
-            pb.stepSimulation(physicsClientId=c)
+            self.step(rates[k])
             # the ground reaction of every step, averaged over the sample interval: the contact
             # solver's single-step spikes (up to 0.19 in margin on the lab crane) average out
-            for contact in pb.getContactPoints(body, ground, -1, -1, physicsClientId=c):
-                force = contact[9]
-                if force > 0.0 and contact[8] <= 0.0:
-                    fz += force
-                    fx += force * contact[6][0]
-                    fy += force * contact[6][1]
-            steps += 1
+            z, x, y = self.ground_reaction()
+            fz, fx, fy, steps = fz + z, fx + x, fy + y, steps + 1
             if (k + 1) % every and k + 1 < n_total:
                 continue
-            angle, speed, _, applied = pb.getJointState(body, 0, physicsClientId=c)
-            payload = pb.getLinkState(body, 1, physicsClientId=c)
-            _, (qx, qy, _, _) = pb.getBasePositionAndOrientation(body, physicsClientId=c)
-            load_pos, tip_pos = payload[0], payload[4]
-            rec[n] = (
-                k + 1, angle, speed, applied, load_pos[0] - tip_pos[0], load_pos[1] - tip_pos[1],
-                load_pos[2] - tip_pos[2], qx, qy, fz / steps, fx / steps, fy / steps,
-            )
+            angle, speed, applied, rope, (qx, qy) = self.observe()
+            rec[n] = (k + 1, angle, speed, applied, *rope, qx, qy, fz / steps, fx / steps, fy / steps)
             fz = fx = fy = 0.0
             steps = 0
             n += 1

@@ -47,7 +47,7 @@ from ..slewing import (
     swing_components,
 )
 
-__all__ = ["PendulumModel", "open_simulator", "simulate_pendulum"]
+__all__ = ["PendulumModel", "open_simulator", "simulate_pendulum", "step_drive_and_load"]
 
 
 class PendulumModel:
@@ -149,56 +149,9 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
     tip_index = -1
     n = 0
     for k in range(n_total):
-        # rope tension at the step start: lambda = (m/l)(r.(g - q'') + |r'|^2)
-        ca, sa = math.cos(alpha), math.sin(alpha)
-        qx, qy = radius * ca, radius * sa
-        qdx, qdy = -radius * omega * sa, radius * omega * ca
-        rx, ry, rz = px - qx, py - qy, pz - height
-        wx, wy, wz = vx - qdx, vy - qdy, vz
-        # q'' for zero drive acceleration (centripetal only) gives the tension that sets tau_rope
-        qddx, qddy = -radius * omega * omega * ca, -radius * omega * omega * sa
-        lam = load / rope * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
-                             + wx * wx + wy * wy + wz * wz)
-        fx, fy = lam * rx / rope, lam * ry / rope
-        tau_rope = qx * fy - qy * fx
-        target = omega + min(max(rates[k] - omega, -ramp_step), ramp_step)  # the controls' ramp
-        needed = inertia * (target - omega) / dt - tau_rope
-        tau = min(max(needed, -tau_max), tau_max)
-        acc = (tau + tau_rope) / inertia
-
-        # RK4 of the load over the step, tip moving with constant acc
-        h = 0.5 * dt
-        a1 = _load_accel(px, py, pz, vx, vy, vz, 0.0, alpha, omega, acc, radius, height, rope, g, wind)
-        x2, y2, z2 = px + h * vx, py + h * vy, pz + h * vz
-        u2, v2, w2 = vx + h * a1[0], vy + h * a1[1], vz + h * a1[2]
-        a2 = _load_accel(x2, y2, z2, u2, v2, w2, h, alpha, omega, acc, radius, height, rope, g, wind)
-        x3, y3, z3 = px + h * u2, py + h * v2, pz + h * w2
-        u3, v3, w3 = vx + h * a2[0], vy + h * a2[1], vz + h * a2[2]
-        a3 = _load_accel(x3, y3, z3, u3, v3, w3, h, alpha, omega, acc, radius, height, rope, g, wind)
-        x4, y4, z4 = px + dt * u3, py + dt * v3, pz + dt * w3
-        u4, v4, w4 = vx + dt * a3[0], vy + dt * a3[1], vz + dt * a3[2]
-        a4 = _load_accel(x4, y4, z4, u4, v4, w4, dt, alpha, omega, acc, radius, height, rope, g, wind)
-        sixth = dt / 6.0
-        px += sixth * (vx + 2.0 * u2 + 2.0 * u3 + u4)
-        py += sixth * (vy + 2.0 * v2 + 2.0 * v3 + v4)
-        pz += sixth * (vz + 2.0 * w2 + 2.0 * w3 + w4)
-        vx += sixth * (a1[0] + 2.0 * a2[0] + 2.0 * a3[0] + a4[0])
-        vy += sixth * (a1[1] + 2.0 * a2[1] + 2.0 * a3[1] + a4[1])
-        vz += sixth * (a1[2] + 2.0 * a2[2] + 2.0 * a3[2] + a4[2])
-        alpha = alpha + omega * dt + 0.5 * acc * dt * dt
-        omega = omega + acc * dt
-        # project back onto the rope constraint
-        ca, sa = math.cos(alpha), math.sin(alpha)
-        qx, qy = radius * ca, radius * sa
-        qdx, qdy = -radius * omega * sa, radius * omega * ca
-        rx, ry, rz = px - qx, py - qy, pz - height
-        scale = rope / math.sqrt(rx * rx + ry * ry + rz * rz)
-        rx, ry, rz = rx * scale, ry * scale, rz * scale
-        wx, wy, wz = vx - qdx, vy - qdy, vz
-        radial = (wx * rx + wy * ry + wz * rz) / (rope * rope)
-        wx, wy, wz = wx - radial * rx, wy - radial * ry, wz - radial * rz
-        px, py, pz = qx + rx, qy + ry, height + rz
-        vx, vy, vz = qdx + wx, qdy + wy, wz
+        (alpha, omega, px, py, pz, vx, vy, vz, tau, acc, ca, sa, qx, qy, rx, ry, rz, wx, wy,
+         wz) = _advance(alpha, omega, px, py, pz, vx, vy, vz, rates[k], dt, radius, height, rope, load, g, inertia,
+                        tau_max, wind, ramp_step)
 
         # ground reaction: gravity and d'Alembert forces of the rigid parts, rope at the tip
         qddx = -radius * omega * omega * ca - radius * acc * sa
@@ -286,6 +239,105 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
             if stop_on_tip:
                 break
     return n, tip_index
+
+
+@numba.njit(cache=True, inline="always")
+def _advance(alpha: float, omega: float, px: float, py: float, pz: float, vx: float, vy: float, vz: float,
+             rate: float, dt: float, radius: float, height: float, rope: float, load: float, g: float,
+             inertia: float, tau_max: float, wind: float, ramp_step: float) -> tuple:
+    """One step of the drive and the load (module docstring): the drive torque from the
+    rope tension at the step start, RK4 of the load with the tip at constant acceleration,
+    then the projection back onto the rope. Returns the new slew angle and rate, load
+    position and velocity, the torque and acceleration, and the step end's cos/sin of the
+    slew angle, tip position, rope vector and the load's velocity relative to the tip."""
+    # rope tension at the step start: lambda = (m/l)(r.(g + f - q'') + |r'|^2)
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    qx, qy = radius * ca, radius * sa
+    qdx, qdy = -radius * omega * sa, radius * omega * ca
+    rx, ry, rz = px - qx, py - qy, pz - height
+    wx, wy, wz = vx - qdx, vy - qdy, vz
+    # q'' for zero drive acceleration (centripetal only) gives the tension that sets tau_rope
+    qddx, qddy = -radius * omega * omega * ca, -radius * omega * omega * sa
+    lam = load / rope * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
+                         + wx * wx + wy * wy + wz * wz)
+    fx, fy = lam * rx / rope, lam * ry / rope
+    tau_rope = qx * fy - qy * fx
+    target = omega + min(max(rate - omega, -ramp_step), ramp_step)  # the controls' ramp
+    needed = inertia * (target - omega) / dt - tau_rope
+    tau = min(max(needed, -tau_max), tau_max)
+    acc = (tau + tau_rope) / inertia
+
+    # RK4 of the load over the step, tip moving with constant acc
+    h = 0.5 * dt
+    a1 = _load_accel(px, py, pz, vx, vy, vz, 0.0, alpha, omega, acc, radius, height, rope, g, wind)
+    x2, y2, z2 = px + h * vx, py + h * vy, pz + h * vz
+    u2, v2, w2 = vx + h * a1[0], vy + h * a1[1], vz + h * a1[2]
+    a2 = _load_accel(x2, y2, z2, u2, v2, w2, h, alpha, omega, acc, radius, height, rope, g, wind)
+    x3, y3, z3 = px + h * u2, py + h * v2, pz + h * w2
+    u3, v3, w3 = vx + h * a2[0], vy + h * a2[1], vz + h * a2[2]
+    a3 = _load_accel(x3, y3, z3, u3, v3, w3, h, alpha, omega, acc, radius, height, rope, g, wind)
+    x4, y4, z4 = px + dt * u3, py + dt * v3, pz + dt * w3
+    u4, v4, w4 = vx + dt * a3[0], vy + dt * a3[1], vz + dt * a3[2]
+    a4 = _load_accel(x4, y4, z4, u4, v4, w4, dt, alpha, omega, acc, radius, height, rope, g, wind)
+    sixth = dt / 6.0
+    px += sixth * (vx + 2.0 * u2 + 2.0 * u3 + u4)
+    py += sixth * (vy + 2.0 * v2 + 2.0 * v3 + v4)
+    pz += sixth * (vz + 2.0 * w2 + 2.0 * w3 + w4)
+    vx += sixth * (a1[0] + 2.0 * a2[0] + 2.0 * a3[0] + a4[0])
+    vy += sixth * (a1[1] + 2.0 * a2[1] + 2.0 * a3[1] + a4[1])
+    vz += sixth * (a1[2] + 2.0 * a2[2] + 2.0 * a3[2] + a4[2])
+    alpha = alpha + omega * dt + 0.5 * acc * dt * dt
+    omega = omega + acc * dt
+    # project back onto the rope constraint
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    qx, qy = radius * ca, radius * sa
+    qdx, qdy = -radius * omega * sa, radius * omega * ca
+    rx, ry, rz = px - qx, py - qy, pz - height
+    scale = rope / math.sqrt(rx * rx + ry * ry + rz * rz)
+    rx, ry, rz = rx * scale, ry * scale, rz * scale
+    wx, wy, wz = vx - qdx, vy - qdy, vz
+    radial = (wx * rx + wy * ry + wz * rz) / (rope * rope)
+    wx, wy, wz = wx - radial * rx, wy - radial * ry, wz - radial * rz
+    px, py, pz = qx + rx, qy + ry, height + rz
+    vx, vy, vz = qdx + wx, qdy + wy, wz
+    return alpha, omega, px, py, pz, vx, vy, vz, tau, acc, ca, sa, qx, qy, rx, ry, rz, wx, wy, wz
+
+
+@numba.njit(cache=True)
+def step_drive_and_load(state: np.ndarray, rate: float, dt: float, radius: float, height: float, rope: float,
+                        load: float, g: float, inertia: float, tau_max: float, wind: float,
+                        ramp_step: float) -> None:
+    """One step of this engine's drive and load, in place, for a closed loop that sets the
+    rate reference step by step (the same function :func:`simulate_pendulum` runs).
+
+    Parameters
+    ----------
+    state : numpy.ndarray
+        ``[alpha, omega, px, py, pz, vx, vy, vz]``: slew angle (rad) and rate (rad/s), load
+        position (m) and velocity (m/s).
+    rate : float
+        Slew-rate reference, rad/s.
+    dt : float
+        Step, s.
+    radius, height, rope : float
+        Boom-tip radius and height, rope length, m.
+    load : float
+        kg.
+    g : float
+        m/s^2.
+    inertia : float
+        Slewing inertia without the load, kg m^2.
+    tau_max : float
+        Drive torque limit, N m.
+    wind : float
+        Wind acceleration of the load, m/s^2, radially outward.
+    ramp_step : float
+        The controls' ramp x dt, rad/s (``inf``: none).
+    """
+    out = _advance(state[0], state[1], state[2], state[3], state[4], state[5], state[6], state[7], rate, dt,
+                   radius, height, rope, load, g, inertia, tau_max, wind, ramp_step)
+    for i in range(8):
+        state[i] = out[i]
 
 
 @numba.njit(cache=True, inline="always")

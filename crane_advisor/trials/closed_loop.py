@@ -8,16 +8,16 @@ open-loop through :func:`crane_advisor.engines.simulate` with a ``profile`` comm
 ``crane-advisor simulate SPEC ... --command profile --profile FILE`` on a saved profile
 gives the same verdict and swing by construction.
 
-* PyBullet: the world is built and stepped exactly as
-  :meth:`crane_advisor.engines.bullet.BulletWorld.run` does (same build, same settle
-  steps, same motor calls; reading the state does not change it), so the closed loop and
-  an open-loop ``BulletWorld.run`` of its profile are the same simulation, bit for bit (a
+* PyBullet: the world is built and stepped by the engine's own ``BulletWorld.start`` and
+  ``BulletWorld.step``, the code :meth:`crane_advisor.engines.bullet.BulletWorld.run`
+  steps a slew with (reading the state does not change it), so the closed loop and an
+  open-loop ``BulletWorld.run`` of its profile are the same simulation, bit for bit (a
   test). The registry re-runs a slew whose margin came near a verdict's threshold at a
   finer step; then the reported result is that refined run's, which the operator did not
   see step for step.
-* Reduced-order model: its numba integrator runs a whole slew at once, so the closed loop
-  steps a copy of its drive and load equations (:func:`pendulum_step`, same operations in
-  the same order); the carrier's rocking does not act back on them in that model.
+* Reduced-order model: the closed loop steps the engine's own drive and load step
+  (:func:`crane_advisor.engines.pendulum.step_drive_and_load`, the function its integrator
+  runs); the carrier's rocking does not act back on them in that model.
 
 Rates go into the plant as ``radians(rate_deg_s)`` of the recorded deg/s value, which is
 what the re-simulation does with the profile, so the two see the same numbers.
@@ -29,7 +29,6 @@ import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol
 
-import numba
 import numpy as np
 
 from ..commands import CommandKind
@@ -42,7 +41,7 @@ from .operator import Operator, OperatorParams, Perception, adapted_gain
 if TYPE_CHECKING:
     from ..crane import Crane
 
-__all__ = ["Plant", "BulletPlant", "PendulumPlant", "pendulum_step", "ClosedLoopRun", "TrialOutcome",
+__all__ = ["Plant", "BulletPlant", "PendulumPlant", "ClosedLoopRun", "TrialOutcome",
            "make_drive", "run_closed_loop", "profile_case", "evaluate", "run_trial", "profile_csv"]
 
 
@@ -62,7 +61,8 @@ class Plant(Protocol):
 
 
 class BulletPlant:
-    """A PyBullet world built and stepped as :meth:`BulletWorld.run` steps it.
+    """A PyBullet world stepped by the engine's own :meth:`BulletWorld.start` and
+    :meth:`BulletWorld.step`, the code :meth:`BulletWorld.run` steps a slew with.
 
     Parameters
     ----------
@@ -75,20 +75,9 @@ class BulletPlant:
     """
 
     def __init__(self, world: Any, model: SlewModel, start_deg: float) -> None:
-        from ..engines.bullet import SETTLE_S, pb
-
-        self.pb = pb
         self.world = world
         self.model = model
-        self.body = world.build(model, math.radians(start_deg))
-        self.client = world.client
-        self.torque = model.crane.drive.max_torque_n_m
-        self.wind = model.wind_force
-        for _ in range(int(round(SETTLE_S / model.dt))):
-            if self.wind:
-                world.push(self.wind)
-            pb.stepSimulation(physicsClientId=self.client)
-        self.last = 0.0
+        world.start(model, math.radians(start_deg))
         self.time_s = 0.0
         self.steps = 0
         self.tipped = False
@@ -96,131 +85,22 @@ class BulletPlant:
 
     def step(self, rate: float) -> None:
         """Advance one step with the slew-rate reference ``rate`` (rad/s)."""
-        pb, c = self.pb, self.client
-        ramp_step = getattr(self.model, "ramp", math.inf) * self.model.dt
-        if math.isfinite(ramp_step):  # the spec's control ramp, as BulletWorld.run applies it
-            now = pb.getJointState(self.body, 0, physicsClientId=c)[1]
-            rate = self.last + min(max(rate - self.last, -ramp_step), ramp_step)
-            rate = min(max(rate, now - ramp_step), now + ramp_step)
-        if rate != self.last:
-            pb.setJointMotorControl2(self.body, 0, pb.VELOCITY_CONTROL, targetVelocity=rate, force=self.torque,
-                                     physicsClientId=c)
-            self.last = rate
-        if self.wind:
-            self.world.push(self.wind)
-        pb.stepSimulation(physicsClientId=c)
+        self.world.step(rate)
         self.steps += 1
         self.time_s = self.steps * self.model.dt
-        _, (qx, qy, _, _) = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
+        qx, qy = self.world.observe()[4]
         if 1.0 - 2.0 * (qx * qx + qy * qy) < self._tip_cos:
             self.tipped = True
 
     def state(self) -> tuple[float, float, tuple[float, float, float]]:
         """Slew angle (rad), slew rate (rad/s) and rope vector tip -> load (m)."""
-        pb, c = self.pb, self.client
-        angle, speed, _, _ = pb.getJointState(self.body, 0, physicsClientId=c)
-        payload = pb.getLinkState(self.body, 1, physicsClientId=c)
-        load, tip = payload[0], payload[4]
-        return angle, speed, (load[0] - tip[0], load[1] - tip[1], load[2] - tip[2])
-
-
-@numba.njit(cache=True)
-def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float, tau: float, alpha: float,
-                omega: float, acc: float, radius: float, height: float, rope: float,
-                g: float, wind: float) -> tuple[float, float, float]:
-    a = alpha + omega * tau + 0.5 * acc * tau * tau
-    w = omega + acc * tau
-    ca, sa = math.cos(a), math.sin(a)
-    qx, qy = radius * ca, radius * sa
-    qdx, qdy = -radius * w * sa, radius * w * ca
-    qddx = -radius * w * w * ca - radius * acc * sa
-    qddy = -radius * w * w * sa + radius * acc * ca
-    rx, ry, rz = px - qx, py - qy, pz - height
-    wx, wy, wz = vx - qdx, vy - qdy, vz
-    fx, fy = wind * ca, wind * sa
-    k = (rx * (fx - qddx) + ry * (fy - qddy) + rz * (-g) + wx * wx + wy * wy + wz * wz) / (rope * rope)
-    return (fx - k * rx, fy - k * ry, -g - k * rz)
-
-
-@numba.njit(cache=True)
-def pendulum_step(s: np.ndarray, rate: float, dt: float, radius: float, height: float, rope: float, load: float,
-                  g: float, inertia: float, tau_max: float, wind: float) -> None:
-    """One step of the reduced-order engine's drive and load (the equations and the order
-    of operations of :mod:`crane_advisor.engines.pendulum`), in place.
-
-    Parameters
-    ----------
-    s : numpy.ndarray
-        State ``[alpha, omega, px, py, pz, vx, vy, vz]``: slew angle (rad) and rate (rad/s),
-        load position (m) and velocity (m/s).
-    rate : float
-        Slew-rate reference, rad/s.
-    dt : float
-        Step, s.
-    radius, height, rope : float
-        Boom-tip radius and height, rope length, m.
-    load : float
-        kg.
-    g : float
-        m/s^2.
-    inertia : float
-        Slewing inertia without the load, kg m^2.
-    tau_max : float
-        Drive torque limit, N m.
-    wind : float
-        Wind acceleration of the load, m/s^2, radially outward.
-    """
-    alpha, omega = s[0], s[1]
-    px, py, pz, vx, vy, vz = s[2], s[3], s[4], s[5], s[6], s[7]
-    ca, sa = math.cos(alpha), math.sin(alpha)
-    qx, qy = radius * ca, radius * sa
-    qdx, qdy = -radius * omega * sa, radius * omega * ca
-    rx, ry, rz = px - qx, py - qy, pz - height
-    wx, wy, wz = vx - qdx, vy - qdy, vz
-    qddx, qddy = -radius * omega * omega * ca, -radius * omega * omega * sa
-    lam = load / rope * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
-                         + wx * wx + wy * wy + wz * wz)
-    fx, fy = lam * rx / rope, lam * ry / rope
-    tau_rope = qx * fy - qy * fx
-    needed = inertia * (rate - omega) / dt - tau_rope
-    tau = min(max(needed, -tau_max), tau_max)
-    acc = (tau + tau_rope) / inertia
-    h = 0.5 * dt
-    a1 = _load_accel(px, py, pz, vx, vy, vz, 0.0, alpha, omega, acc, radius, height, rope, g, wind)
-    x2, y2, z2 = px + h * vx, py + h * vy, pz + h * vz
-    u2, v2, w2 = vx + h * a1[0], vy + h * a1[1], vz + h * a1[2]
-    a2 = _load_accel(x2, y2, z2, u2, v2, w2, h, alpha, omega, acc, radius, height, rope, g, wind)
-    x3, y3, z3 = px + h * u2, py + h * v2, pz + h * w2
-    u3, v3, w3 = vx + h * a2[0], vy + h * a2[1], vz + h * a2[2]
-    a3 = _load_accel(x3, y3, z3, u3, v3, w3, h, alpha, omega, acc, radius, height, rope, g, wind)
-    x4, y4, z4 = px + dt * u3, py + dt * v3, pz + dt * w3
-    u4, v4, w4 = vx + dt * a3[0], vy + dt * a3[1], vz + dt * a3[2]
-    a4 = _load_accel(x4, y4, z4, u4, v4, w4, dt, alpha, omega, acc, radius, height, rope, g, wind)
-    sixth = dt / 6.0
-    px += sixth * (vx + 2.0 * u2 + 2.0 * u3 + u4)
-    py += sixth * (vy + 2.0 * v2 + 2.0 * v3 + v4)
-    pz += sixth * (vz + 2.0 * w2 + 2.0 * w3 + w4)
-    vx += sixth * (a1[0] + 2.0 * a2[0] + 2.0 * a3[0] + a4[0])
-    vy += sixth * (a1[1] + 2.0 * a2[1] + 2.0 * a3[1] + a4[1])
-    vz += sixth * (a1[2] + 2.0 * a2[2] + 2.0 * a3[2] + a4[2])
-    alpha = alpha + omega * dt + 0.5 * acc * dt * dt
-    omega = omega + acc * dt
-    ca, sa = math.cos(alpha), math.sin(alpha)
-    qx, qy = radius * ca, radius * sa
-    qdx, qdy = -radius * omega * sa, radius * omega * ca
-    rx, ry, rz = px - qx, py - qy, pz - height
-    scale = rope / math.sqrt(rx * rx + ry * ry + rz * rz)
-    rx, ry, rz = rx * scale, ry * scale, rz * scale
-    wx, wy, wz = vx - qdx, vy - qdy, vz
-    radial = (wx * rx + wy * ry + wz * rz) / (rope * rope)
-    wx, wy, wz = wx - radial * rx, wy - radial * ry, wz - radial * rz
-    s[0], s[1] = alpha, omega
-    s[2], s[3], s[4] = qx + rx, qy + ry, height + rz
-    s[5], s[6], s[7] = qdx + wx, qdy + wy, wz
+        angle, speed, _, rope, _ = self.world.observe()
+        return angle, speed, rope
 
 
 class PendulumPlant:
-    """The reduced-order engine's drive and load, stepped (no tip-over detection: the
+    """The reduced-order engine's drive and load, stepped by the engine's own
+    :func:`~crane_advisor.engines.pendulum.step_drive_and_load` (no tip-over detection: the
     re-simulation gives the verdict).
 
     Parameters
@@ -240,14 +120,17 @@ class PendulumPlant:
         self.s = np.array([alpha, 0.0, reach * math.cos(alpha), reach * math.sin(alpha),
                            model.pose.tip_z - model.rope_length * math.cos(lean), 0.0, 0.0, 0.0])
         self.args = (model.dt, model.pose.radius, model.pose.tip_z, model.rope_length, model.load,
-                     model.crane.gravity, model.slew_inertia, model.crane.drive.max_torque_n_m, wind)
+                     model.crane.gravity, model.slew_inertia, model.crane.drive.max_torque_n_m, wind,
+                     model.ramp * model.dt)
         self.time_s = 0.0
         self.steps = 0
         self.tipped = False
 
     def step(self, rate: float) -> None:
         """Advance one step with the slew-rate reference ``rate`` (rad/s)."""
-        pendulum_step(self.s, rate, *self.args)
+        from ..engines.pendulum import step_drive_and_load
+
+        step_drive_and_load(self.s, rate, *self.args)
         self.steps += 1
         self.time_s = self.steps * self.model.dt
 

@@ -259,12 +259,12 @@ class DriveSession:
 
     def _update_view(self, status: str) -> None:
         pb, c = self.pb, self.world.client
-        payload = pb.getLinkState(self.plant.body, 1, physicsClientId=c)
+        payload = pb.getLinkState(self.world.body, 1, physicsClientId=c)
         load, tip = payload[0], payload[4]
         pb.resetBasePositionAndOrientation(self.ball, load, [0, 0, 0, 1], physicsClientId=c)
         if not self.world.gui:
             return
-        angle = pb.getJointState(self.plant.body, 0, physicsClientId=c)[0]
+        angle = self.world.observe()[0]
         foot_r, foot_z = self.crane.spec.boom.foot
         foot = [foot_r * math.cos(angle), foot_r * math.sin(angle), foot_z]
         self._lines[0] = pb.addUserDebugLine(foot, tip, [0.8, 0.7, 0.1], 4, replaceItemUniqueId=self._lines[0],
@@ -289,14 +289,7 @@ class DriveSession:
         float
             -1 when the carrier has no ground contact.
         """
-        pb, c = self.pb, self.world.client
-        fz = fx = fy = 0.0
-        for contact in pb.getContactPoints(self.plant.body, self.world.ground, -1, -1, physicsClientId=c):
-            force = contact[9]
-            if force > 0.0 and contact[8] <= 0.0:
-                fz += force
-                fx += force * contact[6][0]
-                fy += force * contact[6][1]
+        fz, fx, fy = self.world.ground_reaction()
         if fz <= 0:
             return -1.0
         cop = np.array([[fx / fz, fy / fz]])
