@@ -22,9 +22,10 @@ lint: $(BIN)/crane-advisor
 	$(BIN)/mypy
 
 test: lint
-	@command -v pdftoppm >/dev/null 2>&1 || { [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1 \
-		&& (apt-get update -qq && apt-get install -y -qq poppler-utils) >/dev/null 2>&1; } \
-		|| echo "note: pdftoppm (poppler-utils) not installed: the PDF page-rendering test will be skipped"
+	@{ command -v pdftoppm && command -v xvfb-run; } >/dev/null 2>&1 || { [ "$$(id -u)" = 0 ] \
+		&& command -v apt-get >/dev/null 2>&1 \
+		&& (apt-get update -qq && apt-get install -y -qq poppler-utils xvfb) >/dev/null 2>&1; } \
+		|| echo "note: poppler-utils or xvfb not installed: the PDF page-rendering or GUI test will be skipped"
 	$(BIN)/python -m pytest -q
 
 bench: $(BIN)/crane-advisor
