@@ -290,8 +290,10 @@ def test_chart_table_in_imperial_units(cli):
     code, out, _ = cli("chart", LAB, "--units", "imperial")
     assert code == 0
     rated = load_chart(load_spec(LAB)).cell(0.9144, 0.7).rated_load_kg
-    assert f"{rated / LB:.3g} lb" in out  # 0.488 kg = 1.08 lb
-    assert "radius (ft)" in out and "2.297 ft" in out  # 0.7 m
+    # printed as imperial charts print: ratings down to 3 digits (0.488 kg = 1.0762 lb),
+    # radii to the chart step (0.7 m = 2.297 ft, to 0.1 ft below 5 ft)
+    assert rated / LB == pytest.approx(1.0762, abs=1e-4) and "1.07 lb" in out
+    assert "radius (ft)" in out and "2.3 ft" in out and "2.297" not in out
 
 
 def test_chart_marks_governing_limits(cli):

@@ -114,7 +114,7 @@ def chart(
     if csv_file is not None:
         check_output(csv_file, [spec_file], "--csv")
     result = load_chart(load_crane(spec_file, config))
-    u = UnitSystem(units)
+    u = UnitSystem(units, chart_rounding=True, keep_apart=[result.radii_m, result.boom_lengths_m])
     if csv_file is not None:
         with output_errors(csv_file, "--csv"):
             write_atomic(csv_file, result.to_csv())

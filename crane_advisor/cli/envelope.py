@@ -92,9 +92,10 @@ def envelope(
         with output_errors(csv_file, "--csv"):
             write_atomic(csv_file, result.to_csv())
         written(csv_file)
-    u = UnitSystem(units)
+    chart = load_chart(crane)
+    u = UnitSystem(units, chart_rounding=True, keep_apart=[chart.radii_m, chart.boom_lengths_m])
     if plots is not None:
-        for name, fig in envelope_figures(load_chart(crane), result, u):
+        for name, fig in envelope_figures(chart, result, u):
             for suffix in PLOT_SUFFIXES:
                 path = Path(plots) / f"{name}{suffix}"
                 check_output(path, inputs, "--plots")  # the exact file, now that its name is known
