@@ -164,3 +164,16 @@ def test_cells_that_cannot_be_simulated_say_why():
     row = env.row(0.6096, 0.6)
     assert row.unshaped is None and row.reason is NotSimulated.LOAD_ON_GROUND
     assert "load would rest on the ground" in row.note
+
+
+def test_a_failure_map_speed_between_scan_speeds_bounds_the_safe_speed():
+    """With a scan step of 0.1 the failure map's 0.75 x max speed falls between two scan
+    speeds; simulated anyway, it counts: the walk visits it in order, so a tip there caps
+    the reported speed below it (the fake crane tips only in 21.5-22.8 deg/s, between the
+    scan speeds 21 and 24)."""
+    simulate, _ = fake_sim(lambda v: 21.5 <= v <= 22.8)
+    settings = EnvelopeSettings(scan_step=0.1, resolution=0.02, scan_limit=1.5)
+    speed, _, limited = scan_max_safe_speed(simulate, not_tipped, 30.0, settings)
+    assert speed == pytest.approx(45.0) and limited  # the scan alone never sees the window
+    speed, _, _ = scan_max_safe_speed(simulate, not_tipped, 30.0, settings, also=[22.5])
+    assert 21.0 <= speed < 21.5

@@ -107,7 +107,8 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
         rates, model.dt, math.radians(case.start_deg), pose.radius, pose.tip_z, model.rope_length,
         model.load, crane.gravity, model.slew_inertia, crane.drive.max_torque_n_m, crane.polygon.normals,
         crane.polygon.offsets, masses, points, crane.tipping_inertia(), product_xz, math.radians(TIP_TILT_DEG),
-        case.stop_on_tip, model.wind_force / model.load, model.ramp * model.dt, out,
+        case.stop_on_tip, model.wind_force / model.load, model.ramp * model.dt,
+        pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, out,
     )
     trace = _trace(out[:n], model)
     return summarize(trace, command, model, case, "pendulum", tip_index if tip_index >= 0 else None, keep_trace)
@@ -130,8 +131,8 @@ def _rigid_parts(model: SlewModel) -> tuple[np.ndarray, np.ndarray]:
 def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, height: float, rope: float,
                load: float, g: float, inertia: float, tau_max: float, normals: np.ndarray, offsets: np.ndarray,
                masses: np.ndarray, points: np.ndarray, own_inertia: np.ndarray, product_xz: float,
-               tip_tilt: float, stop_on_tip: bool, wind: float, ramp_step: float,
-               out: np.ndarray) -> tuple[int, int]:
+               tip_tilt: float, stop_on_tip: bool, wind: float, ramp_step: float, rod: float,
+               cos_elevation: float, disc: float, out: np.ndarray) -> tuple[int, int]:
     n_total = rates.shape[0]
     n_edges = offsets.shape[0]
     alpha = alpha0
@@ -184,7 +185,11 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
         mx += qy * Fz - height * Fy
         my += height * Fx - qx * Fz
         fz_total += Fz
-        lever -= Fz * height
+        # the rope: rocking moves the tip out by height x phi while the load, inertial across its
+        # rope on the rocking time scale, stays: the tension's line pivots about the load and
+        # crosses the ground height x (height / rope - 1) x phi further in (restoring when the
+        # tip is higher than the rope is long)
+        lever -= Fz * height * (1.0 - height / rope)
         # reaction R = -F at the CoP (z = 0) balances the x, y moments
         weight = -fz_total
         copx = -my / fz_total
@@ -202,7 +207,14 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
             edge = worst_edge
         if edge >= 0:
             d_e = offsets[edge] - normals[edge, 0] * copx - normals[edge, 1] * copy
-            i_e = own_inertia[edge]
+            # own inertias about the tipping line: the carrier's, the boom rod's (m L^2/12 about
+            # an axis at angle acos(d.t) to it) and the turntable disc's (I/2, horizontal axis)
+            along = cos_elevation * (normals[edge, 0] * sa - normals[edge, 1] * ca)
+            i_e = own_inertia[edge] + rod * (1.0 - along * along) + disc
+            # the load moves with the tip along its rope (nearly vertical): as the crane rocks the
+            # rope tension changes by m h phi'', so the load counts at the tip for the rocking
+            h_tip = offsets[edge] - normals[edge, 0] * qx - normals[edge, 1] * qy
+            i_e += load * h_tip * h_tip
             for i in range(masses.shape[0]):
                 if i == 0:
                     x, y, z = points[0, 0], points[0, 1], points[0, 2]

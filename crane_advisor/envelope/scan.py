@@ -3,13 +3,14 @@
 Tip-over is not monotonic in commanded speed (the stop can fall in or out of phase with
 the swing), so the scan walks up in steps of ``scan_step`` x max speed, stops at the
 first failure and bisects between it and the last safe speed down to ``resolution``.
-The reported speed V has every scanned speed up to V simulated safe.
+The reported speed V has every scanned speed up to V simulated safe, and so has every
+other speed the caller simulated anyway (the failure map's) below V.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 from .settings import EnvelopeSettings
@@ -32,6 +33,7 @@ def scan_max_safe_speed(
     safe: Callable[[Any], bool],
     max_speed: float,
     settings: EnvelopeSettings,
+    also: Iterable[float] = (),
 ) -> tuple[float, Any, bool]:
     """Largest speed V with every scanned speed up to V safe, and the result there.
 
@@ -45,6 +47,9 @@ def scan_max_safe_speed(
         The drive's max slew speed, deg/s: steps, resolution and limit are fractions of it.
     settings : EnvelopeSettings
         What to sweep.
+    also : iterable of float
+        Further speeds (deg/s) simulated anyway (e.g. the failure map's): the walk visits
+        them in order with the scan speeds, so that none of them failed below V.
 
     Returns
     -------
@@ -65,9 +70,11 @@ def scan_max_safe_speed(
     """
     step = settings.scan_step * max_speed
     count = int(math.floor(settings.scan_limit / settings.scan_step + 1e-9))
+    top = round_speed(count * step)
+    speeds = sorted({round_speed(k * step) for k in range(1, count + 1)}
+                    | {round_speed(v) for v in also if 0 < round_speed(v) <= top})
     last_safe, last_result, failed = 0.0, None, None
-    for k in range(1, count + 1):
-        speed = round_speed(k * step)
+    for speed in speeds:
         result = simulate(speed)
         if not safe(result):
             failed = speed
