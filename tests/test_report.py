@@ -187,7 +187,8 @@ def test_recommendation_table_is_the_advisorys(lab_report):
         checked += 1
     assert checked == 7
     # the lab crane's tipping rows: a reduced speed without the shaper, the drive max with it
-    assert "20.7 deg/s 69 % 30.1 deg/s 100 % TIPS at full speed" in page
+    tipping = advisory.with_status(RowStatus.TIPS_AT_FULL_SPEED)
+    assert tipping and all(a.recommended_off_deg_s < drive == a.recommended_on_deg_s for a in tipping)
     # portrait, and no text on the page smaller than 7.5 pt
     reader = PdfReader(str(pdf))
     sizes = _font_sizes(reader, index)

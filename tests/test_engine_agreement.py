@@ -1,0 +1,41 @@
+"""The engines agree on cranes nobody tuned them for: random plausible cranes
+(:mod:`tests.crane_factory`, lab and full scale), unshaped slews at 50, 100 and 150 % of
+each crane's drive max at the rated load of a stability-governed radius.
+
+Measured with ``benchmarks/engine_agreement.py 40`` (117 slews): the reduced-order engine
+and PyBullet agree on 116 tip verdicts (99.1 %); where both slews finish, peak swing
+differs by 0.35 % (median), 3.3 % (95th percentile). The test takes the first 16 cranes
+and asks for what a model of this kind must give: at least 95 % of verdicts, and a 95th
+percentile swing difference within 5 %."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+
+from engine_agreement import compare  # noqa: E402
+
+from .conftest import ENGINES  # noqa: E402
+
+
+def test_pendulum_and_pybullet_agree_on_random_cranes():
+    out = compare(range(16), ("pendulum", "pybullet"))
+    assert out["total"] >= 30  # enough cranes have a stability-governed radius with the load clear
+    assert out["agree"] >= 0.95 * out["total"], out["disagreements"]
+    assert np.percentile(out["swing"], 95) <= 0.05
+    # PyBullet once reported "not tipped" with a margin of -1 (no ground contact at a sample):
+    # the ground reaction is now averaged over each sample interval
+    assert out["airborne_not_tipped"] == 0
+
+
+@pytest.mark.parametrize("engine", [e for e in ENGINES if e.values[0].value == "mujoco"])
+def test_mujoco_and_pybullet_agree_on_random_cranes(engine):
+    """The two whole-crane engines, built separately, on the same random cranes."""
+    out = compare(range(8), ("mujoco", "pybullet"))
+    assert out["agree"] >= 0.95 * out["total"], out["disagreements"]
+    assert np.percentile(out["swing"], 95) <= 0.02
