@@ -287,7 +287,8 @@ def test_shaper_damping_above_a_shapers_limit(cli):
     assert code == 0, err
     data = json.loads(out)
     assert f"{limit:g}" in data["failed"]["ei"]
-    assert [s["shaper"] for s in data["shapers"]] == [k for k in S.SHAPERS if S.SHAPERS[k].max_damping > limit]
+    assert [s["shaper"] for s in data["shapers"]] == [k for k in S.SHAPERS
+                                                      if S.SHAPERS[k].max_damping > limit and S.SHAPERS[k].modes == 1]
 
 
 def test_shaper_compare_labels_from_the_params(cli):

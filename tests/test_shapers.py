@@ -334,7 +334,7 @@ def test_design_errors_name_parameter_and_range(kwargs, words):
 
 
 def test_registry_table_and_frozen_shaper():
-    assert list(S.SHAPERS) == ["mumzv", "umzv", "zv", "zvd", "zvdd", "ei"]
+    assert list(S.SHAPERS) == ["mumzv", "umzv", "zv", "zvd", "zvdd", "ei", "two-mode"]
     assert [p.name for p in S.SHAPERS["mumzv"].params] == ["deflection_ratio"]
     assert S.SHAPERS["ei"].params[0].default == 0.05
     sh = S.design("zvd", WN_LAB)
@@ -464,11 +464,19 @@ def test_convolve_signal_step_settles_at_gain():
 # ------------------------------------------------------------------ the table: facts checked against the designs
 
 
+# What a shaper's required parameters (no default) are set to where the table tests design every shaper.
+REQUIRED = {"second_mode_ratio": 2.7}
+
+
+def required(kind):
+    return {p.name: REQUIRED[p.name] for p in S.SHAPERS[kind].params if p.default is None}
+
+
 def test_shaper_type_is_the_table():
     assert [t.value for t in S.ShaperType] == list(S.SHAPERS)
     for kind in S.ShaperType:
         assert kind.definition is S.SHAPERS[kind] and f"{kind}" == kind.value
-        assert S.design(kind, WN_LAB).name == kind.value  # a plain str name, from the enum or its text
+        assert S.design(kind, WN_LAB, **required(kind)).name == kind.value  # a plain str name
         assert S.shaper_type(f" {kind.value.upper()} ") is kind
     with pytest.raises(InputError, match="--type: unknown shaper 'zz'; known: mumzv, umzv, zv, zvd, zvdd, ei"):
         S.shaper_type("zz", "--type")
@@ -478,15 +486,15 @@ def test_shaper_type_is_the_table():
 @pytest.mark.parametrize("kind", list(S.ShaperType))
 def test_table_facts_match_the_designs(kind, zeta):
     entry = S.SHAPERS[kind]
-    sh = S.design(kind, WN_LAB, zeta)
+    sh = S.design(kind, WN_LAB, zeta, **required(kind))
     assert entry.negative_impulses == bool(np.any(sh.amplitudes < 0))
     # ... and only then does the shaped step leave the band between 0 and its final value (overshoot or stall)
     partial = np.cumsum(sh.amplitudes)
     assert entry.negative_impulses == bool(np.any(np.diff(partial) < 0))
     # the design reports every parameter it took (at its default) and every one it fixes
-    assert dict(sh.params) == {**S.default_params(kind), **entry.fixed_params}
-    assert set(S.default_params(kind)) == {p.name for p in entry.params}
-    assert np.array_equal(S.design(kind, WN_LAB, zeta, **S.default_params(kind)).times, sh.times)
+    assert dict(sh.params) == {**S.default_params(kind), **required(kind), **entry.fixed_params}
+    assert set(S.default_params(kind)) == {p.name for p in entry.params if p.default is not None}
+    assert np.array_equal(S.design(kind, WN_LAB, zeta, **S.default_params(kind), **required(kind)).times, sh.times)
     if entry.gain_note:
         assert entry.gain_note == "= 2 D_L"
         assert sh.gain == pytest.approx(2 * sh.params["deflection_ratio"], rel=1e-15)
@@ -495,14 +503,15 @@ def test_table_facts_match_the_designs(kind, zeta):
 
 
 def test_options_feed_their_own_parameters():
-    owners = {p.option: (d.name, p.name) for d in S.SHAPERS.values() for p in d.params}
-    assert owners == {"--dl": ("mumzv", "deflection_ratio"), "--tolerance": ("ei", "tolerance")}
+    owners = {p.option: (d.name, p.name) for d in reversed(S.SHAPERS.values()) for p in d.params if p.option}
+    assert owners == {"--dl": ("mumzv", "deflection_ratio"), "--tolerance": ("ei", "tolerance")}  # first owner
+    takes = {"--dl": "the mumzv and two-mode shapers take", "--tolerance": "the ei shaper takes"}
     for option, (owner, name) in owners.items():
         assert S.option_owner(option)[0].name == owner
         assert S.params_from_options(owner, {option: 0.2}) == {name: 0.2}
         assert "[default: " + format(S.SHAPERS[owner].params[0].default, "g") in S.option_help(option)
         other = "zv"
-        with pytest.raises(InputError, match=f"{option}: only the {owner} shaper takes it \\(--type is zv\\)"):
+        with pytest.raises(InputError, match=f"{option}: only {takes[option]} it \\(--type is zv\\)"):
             S.params_from_options(other, {option: 0.2})
         assert S.params_from_options(other, {option: 0.2}, strict=False) == {}
         with pytest.raises(InputError, match=f"{option}: {name}"):  # still checked against its own range
@@ -510,7 +519,7 @@ def test_options_feed_their_own_parameters():
     assert S.params_from_options("mumzv", {"--dl": None, "--tolerance": None}) == {}
     assert S.shaper_params("mumzv") == S.default_params("mumzv")
     assert S.shaper_params("mumzv", dl=0.25) == {"deflection_ratio": 0.25}
-    with pytest.raises(InputError, match="--dl: only the mumzv shaper takes it \\(--shaper is ei\\)"):
+    with pytest.raises(InputError, match="--dl: only the mumzv and two-mode shapers take it \\(--shaper is ei\\)"):
         S.shaper_params("ei", dl=0.25)
 
 
@@ -519,11 +528,11 @@ def test_design_refuses_damping_above_max_damping(kind):
     limit = S.SHAPERS[kind].max_damping
     assert 0 < limit <= 1
     top = min(limit, 0.999)
-    sh = S.design(kind, WN_LAB, top)  # the limit itself is designable (defaults)
+    sh = S.design(kind, WN_LAB, top, **required(kind))  # the limit itself is designable (defaults)
     assert abs(constraint(sh.amplitudes, sh.times, WN_LAB, top)) < 1e-9 or kind == "ei"
     above = limit + 0.01
     with pytest.raises(InputError) as info:
-        S.design(kind, WN_LAB, above)
+        S.design(kind, WN_LAB, above, **required(kind))
     text = str(info.value)
     assert (f"{limit:g}" in text and "damping" in text) if limit < 1 else "[0, 1)" in text
 

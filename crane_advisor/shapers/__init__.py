@@ -15,7 +15,9 @@ these numbers as "Hz"; they are rad/s).
   :func:`default_params`;
 * :mod:`.analysis` - :class:`Shaper`, residual vibration, insensitivity bands, peak ratios;
 * :mod:`.digital` - shapers on a drive's sample grid and convolution;
-* :mod:`.options` - which CLI option feeds which shaper parameter (from the table).
+* :mod:`.options` - which CLI option feeds which shaper parameter (from the table);
+* :mod:`.two_mode` - what a shaper leaves at each swing mode of a double pendulum
+  (residual, :class:`Band` per mode).
 
 Library only: no printing. Errors a user can cause raise :class:`~crane_advisor.errors.InputError`.
 No scipy at import: the damped solvers import it when they run.
@@ -40,6 +42,7 @@ from .analysis import (
 )
 from .defs import (
     DEFAULT_SHAPER,
+    SECOND_MODE_RATIO,
     SHAPERS,
     Param,
     ShaperDef,
@@ -49,6 +52,7 @@ from .defs import (
     ei,
     mumzv,
     shaper_type,
+    two_mode,
     umzv,
     zv,
     zvd,
@@ -68,6 +72,7 @@ from .digital import (
     digitize_dt,
 )
 from .options import option_help, option_owner, params_from_options, shaper_params
+from .two_mode import describe_modes, mode_band, mode_bands
 
 __all__ = [
     "Shaper",
@@ -77,6 +82,7 @@ __all__ = [
     "ShaperDef",
     "ShaperType",
     "SHAPERS",
+    "SECOND_MODE_RATIO",
     "design",
     "default_params",
     "shaper_type",
@@ -91,6 +97,10 @@ __all__ = [
     "zvd",
     "zvdd",
     "ei",
+    "two_mode",
+    "mode_band",
+    "mode_bands",
+    "describe_modes",
     "residual_vibration",
     "sensitivity_curve",
     "insensitivity",

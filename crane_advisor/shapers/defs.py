@@ -9,8 +9,11 @@ whether impulses go negative, the gain. Callers read the table, never test a nam
 ZV, ZVD, ZVDD: Singer & Seering (1990), closed forms for any damping. EI: Singhose,
 Seering & Singer (1994/1997). UMZV ``[1, -1, 1]``: Singhose et al. (1994/1997). MUMZV
 ``[1, -1, 2 D_L]`` for joystick-driven slewing cranes: the seed paper (Kaur, Adams,
-Singhose, Devasia). The damped MUMZV/UMZV and EI solvers import ``scipy.optimize`` when
-they run, so designing an undamped shaper does not pay for that import.
+Singhose, Devasia). Two-mode (hook block and payload, a double pendulum): MUMZV on mode 1
+convolved with ZV on mode 2 (Singhose, Crain & Seering 1997), its second mode the
+parameter :data:`SECOND_MODE_RATIO`, which has no default. The damped MUMZV/UMZV and EI
+solvers import ``scipy.optimize`` when they run, so designing an undamped shaper does not
+pay for that import.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ import numpy as np
 from ..errors import InputError
 from ._checks import _check_damping, _check_omega, _half_period, _k
 from .analysis import Shaper
+from .digital import convolve
 
 __all__ = [
     "ShaperType",
@@ -33,6 +37,7 @@ __all__ = [
     "Param",
     "ShaperDef",
     "SHAPERS",
+    "SECOND_MODE_RATIO",
     "design",
     "default_params",
     "shaper_type",
@@ -42,6 +47,7 @@ __all__ = [
     "zvd",
     "zvdd",
     "ei",
+    "two_mode",
 ]
 
 # Solver acceptance for the numerically designed shapers (dimensionless residuals).
@@ -163,7 +169,7 @@ def mumzv(omega_n: float, zeta: float = 0.0, deflection_ratio: float | None = No
     >>> a.tolist(), [round(x / math.pi, 12) for x in t.tolist()]
     ([1.0, -1.0, 1.0], [0.0, 0.333333333333, 0.666666666667])
     """
-    return _mumzv(omega_n, zeta, _DL.default if deflection_ratio is None else deflection_ratio, "mumzv")
+    return _mumzv(omega_n, zeta, _default(_DL) if deflection_ratio is None else deflection_ratio, "mumzv")
 
 
 def umzv(omega_n: float, zeta: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -258,7 +264,7 @@ def ei(omega_n: float, zeta: float = 0.0, tolerance: float | None = None) -> tup
     """
     omega_n, zeta = _check_omega(omega_n), _check_damping(zeta)
     if tolerance is None:
-        tolerance = _VTOL.default
+        tolerance = _default(_VTOL)
     v = float(tolerance)
     if not (0.0 < v < 1.0):
         raise InputError(f"tolerance (EI vibration tolerance): must be in (0, 1), got {tolerance!r}")
@@ -321,6 +327,90 @@ def _solve_ei(zeta: float, v: float) -> np.ndarray:
     return x
 
 
+def two_mode(
+    omega_n: float, zeta: float = 0.0, deflection_ratio: float | None = None, second_mode_ratio: float | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Two-mode shaper for a hook block with the payload below it: MUMZV on mode 1 * ZV on mode 2.
+
+    The convolution (shapers in series: Singer & Seering 1990; Singhose, Crain & Seering,
+    "Convolved and simultaneous two-mode input shapers", IEE Proc. Control Theory Appl.
+    144 (1997) 515-520) of :func:`mumzv` at omega_n with :func:`zv` at
+    omega_2 = ``second_mode_ratio`` x omega_n, as Singhose, Kim & Kenison (2008) shape the
+    double-pendulum bridge crane: V = 0 at both modes (the double pendulum's, from
+    :func:`crane_advisor.swing.double_pendulum_frequencies`), 6 impulses (fewer where
+    times coincide), duration (asin(D_L) + pi/2) / omega_n + pi / omega_2 undamped.
+
+    Why ZV on mode 2 and not MUMZV again: ZV has unit gain and positive impulses, so the
+    product keeps every property the tool relies on for MUMZV. The gain stays 2 D_L (a
+    second MUMZV would make it 4 D_L^2 = 0.36 at D_L 0.3: a slower crane, and a steady
+    acceleration the advisory's speeds do not assume). The swing of mode 1 for a step
+    command is the average of two shifted MUMZV responses, so its peak stays at most D_L x
+    unshaped (MUMZV's deflection limit, kept). The partial sums are averages of MUMZV's,
+    so the drive is never asked for more than the operator's command (peak command ratio
+    <= 1). The price: mode 2 costs pi / omega_2 of delay (a MUMZV would cost
+    (asin(D_L) + pi/2) / omega_2, 40 % less at D_L 0.3), and its insensitivity band is
+    narrow, because V of a convolution is the product of the factors' V and MUMZV
+    amplifies the high mode (V up to (2 + 2 D_L) / (2 D_L)), which the ZV notch must
+    beat: ZVD on mode 2 would widen it at another pi / omega_2.
+
+    Parameters
+    ----------
+    omega_n, zeta : float
+        Frequency of mode 1 (rad/s) and the damping ratio of both modes (dimensionless,
+        in [0, 1)).
+    deflection_ratio : float, optional
+        D_L of the MUMZV factor, dimensionless, in (0, 0.5] (default: its :class:`Param`'s).
+    second_mode_ratio : float
+        omega_2 / omega_n, dimensionless, > 1 (required: it has no default).
+
+    Returns
+    -------
+    amplitudes, times : numpy.ndarray
+        Amplitudes (dimensionless, sum 2 D_L) and impulse times (s).
+
+    Raises
+    ------
+    InputError
+        For a parameter out of range or missing, or no damped MUMZV solution.
+
+    Examples
+    --------
+    UMZV (D_L = 0.5) at 1 rad/s and ZV at 2 rad/s:
+
+    >>> a, t = two_mode(1.0, deflection_ratio=0.5, second_mode_ratio=2.0)
+    >>> a.tolist()
+    [0.5, -0.5, 0.5, 0.5, -0.5, 0.5]
+    >>> [round(x / math.pi, 12) for x in t.tolist()]
+    [0.0, 0.333333333333, 0.5, 0.666666666667, 0.833333333333, 1.166666666667]
+
+    Impulses that coincide are merged and those that cancel dropped: at a ratio of 3 the
+    product is ZV at 1 rad/s, which has zeros at 1 and 3 rad/s:
+
+    >>> a, t = two_mode(1.0, deflection_ratio=0.5, second_mode_ratio=3.0)
+    >>> a.tolist(), [round(x / math.pi, 12) for x in t.tolist()]
+    ([0.5, 0.5], [0.0, 1.0])
+    """
+    first, second = _two_mode_factors(omega_n, zeta, deflection_ratio, second_mode_ratio)
+    both = convolve(first, second)
+    keep = np.abs(both.amplitudes) > 1e-15 * float(np.abs(both.amplitudes).sum())
+    return both.amplitudes[keep].copy(), both.times[keep].copy()
+
+
+def _two_mode_factors(
+    omega_n: float, zeta: float = 0.0, deflection_ratio: float | None = None, second_mode_ratio: float | None = None
+) -> tuple[Shaper, Shaper]:
+    """The one-mode designs :func:`two_mode` convolves: MUMZV at omega_n, ZV at omega_2."""
+    if second_mode_ratio is None:
+        raise InputError(f"two-mode: {SECOND_MODE_RATIO.name} ({SECOND_MODE_RATIO.description}) is required")
+    ratio = SECOND_MODE_RATIO.check("two-mode", second_mode_ratio)
+    d = _default(_DL) if deflection_ratio is None else deflection_ratio
+    omega_n, zeta = _check_omega(omega_n), _check_damping(zeta)
+    omega_2 = _check_omega(ratio * omega_n)
+    first = Shaper("mumzv", *mumzv(omega_n, zeta, d), omega_n, zeta, {"deflection_ratio": float(d)})
+    second = Shaper("zv", *zv(omega_2, zeta), omega_2, zeta)
+    return first, second
+
+
 # --------------------------------------------------------------------------- registry
 
 
@@ -329,7 +419,7 @@ class ShaperType(StrEnum):
     that prints as its value.
 
     >>> [t.value for t in ShaperType]
-    ['mumzv', 'umzv', 'zv', 'zvd', 'zvdd', 'ei']
+    ['mumzv', 'umzv', 'zv', 'zvd', 'zvdd', 'ei', 'two-mode']
     >>> f"{ShaperType.ZVD}", ShaperType.ZVD.definition.title
     ('zvd', 'zero vibration and derivative')
     """
@@ -340,6 +430,7 @@ class ShaperType(StrEnum):
     ZVD = "zvd"
     ZVDD = "zvdd"
     EI = "ei"
+    TWO_MODE = "two-mode"
 
     @property
     def definition(self) -> ShaperDef:
@@ -355,8 +446,9 @@ class Param:
     ----------
     name : str
         Keyword of the shaper function and of :func:`design`.
-    default : float
-        Value used when none is given (the one place the default lives), dimensionless.
+    default : float or None
+        Value used when none is given (the one place the default lives), dimensionless;
+        None: the parameter is required (:func:`design` refuses a design without it).
     low, high, low_open, high_open : float, float, bool, bool
         The valid range, dimensionless; an ``_open`` end is excluded.
     description : str
@@ -371,7 +463,7 @@ class Param:
     """
 
     name: str
-    default: float
+    default: float | None
     low: float
     high: float
     low_open: bool
@@ -442,6 +534,10 @@ class ShaperDef:
         overshoot or stall).
     gain_note : str, optional
         What the steady-state gain sum(A) is (e.g. ``"= 2 D_L"``); empty: 1.
+    factors : callable, optional
+        ``(omega_n, zeta, **params) -> tuple of Shaper``: the one-mode designs a convolved
+        shaper is made of (kept in :attr:`Shaper.factors`, so it is digitised factor by
+        factor and every mode keeps its zero); None for a one-mode shaper.
     """
 
     name: str
@@ -453,12 +549,22 @@ class ShaperDef:
     fixed_params: Mapping[str, float] = field(default_factory=lambda: MappingProxyType({}))
     negative_impulses: bool = False
     gain_note: str = ""
+    factors: Callable[..., tuple[Shaper, ...]] | None = None
+
+    @property
+    def modes(self) -> int:
+        """Swing modes the design cancels: 2 if it takes :data:`SECOND_MODE_RATIO`, else 1."""
+        return 2 if any(p.name == SECOND_MODE_RATIO.name for p in self.params) else 1
 
 
 _DL = Param("deflection_ratio", 0.3, 0.0, 0.5, True, False, "D_L, peak swing / unshaped peak swing",
             option="--dl", help="deflection ratio D_L: peak swing / unshaped peak swing", label="D_L")
 _VTOL = Param("tolerance", 0.05, 0.0, 1.0, True, True, "EI vibration tolerance V at omega_n",
               option="--tolerance", help="vibration tolerance V: residual vibration allowed at omega_n")
+#: The second swing mode of a two-mode shaper as omega_2 / omega_n. No default and no option:
+#: a caller supplies it from the double pendulum (``crane_advisor.swing.double_pendulum_frequencies``).
+SECOND_MODE_RATIO = Param("second_mode_ratio", None, 1.0, math.inf, True, True,
+                          "omega_2 / omega_n, the second swing mode over the design mode", label="w2/w1")
 
 # max_damping: the damped MUMZV/UMZV solver converges up to zeta 0.969 at D_L = 0.5 (past 0.999 below),
 # the EI solver up to 0.59 at V = 0.05 and 0.506 at V = 0.1 (looser tolerances fail lower, with the
@@ -474,15 +580,27 @@ SHAPERS: Mapping[str, ShaperDef] = MappingProxyType({
     "zvd": ShaperDef("zvd", zvd, (), 1.0, "zero vibration and derivative", "Singer & Seering 1990"),
     "zvdd": ShaperDef("zvdd", zvdd, (), 1.0, "zero vibration, double derivative", "Singer & Seering 1990"),
     "ei": ShaperDef("ei", ei, (_VTOL,), 0.5, "extra-insensitive", "Singhose, Seering & Singer 1994/1997"),
+    "two-mode": ShaperDef("two-mode", two_mode, (_DL, SECOND_MODE_RATIO), 0.95,
+                          "two-mode: MUMZV on mode 1 * ZV on mode 2",
+                          "Singhose, Crain & Seering 1997 (convolved); Singhose, Kim & Kenison 2008 (double pendulum)",
+                          negative_impulses=True, gain_note="= 2 D_L", factors=_two_mode_factors),
 })
+
+
+def _default(param: Param) -> float:
+    """The default of a parameter that has one."""
+    if param.default is None:
+        raise InputError(f"{param.name} ({param.description}) is required")
+    return param.default
 
 
 def _check_table() -> None:
     if [t.value for t in ShaperType] != list(SHAPERS) or any(k != d.name for k, d in SHAPERS.items()):
         raise RuntimeError("shapers: ShaperType and the SHAPERS table disagree")
-    options = [p.option for d in SHAPERS.values() for p in d.params if p.option]
-    if len(options) != len(set(options)):
-        raise RuntimeError("shapers: a CLI option feeds more than one shaper parameter")
+    fed: dict[str, Param] = {}
+    for param in (p for d in SHAPERS.values() for p in d.params if p.option):
+        if fed.setdefault(param.option, param) is not param:  # one Param may be shared by several shapers
+            raise RuntimeError("shapers: a CLI option feeds more than one shaper parameter")
 
 
 _check_table()
@@ -530,7 +648,7 @@ def default_params(kind: str | ShaperType) -> dict[str, float]:
     -------
     dict
         Parameter name -> its :class:`Param` default, dimensionless (no fixed parameters:
-        :func:`design` does not take them).
+        :func:`design` does not take them; no required parameters: they have no default).
 
     Raises
     ------
@@ -542,7 +660,7 @@ def default_params(kind: str | ShaperType) -> dict[str, float]:
     >>> default_params("mumzv"), default_params(ShaperType.ZV)
     ({'deflection_ratio': 0.3}, {})
     """
-    return {p.name: p.default for p in SHAPERS[shaper_type(kind).value].params}
+    return {p.name: p.default for p in SHAPERS[shaper_type(kind).value].params if p.default is not None}
 
 
 def design(name: str | ShaperType, omega_n: float, damping: float = 0.0, **params: float) -> Shaper:
@@ -556,18 +674,21 @@ def design(name: str | ShaperType, omega_n: float, damping: float = 0.0, **param
         Natural frequency (rad/s) and damping ratio (dimensionless, in [0, 1), at most the
         shaper's ``max_damping``).
     **params : float
-        The shaper's parameters, dimensionless (its :class:`Param` defaults otherwise).
+        The shaper's parameters, dimensionless (its :class:`Param` defaults otherwise;
+        a parameter without a default, e.g. :data:`SECOND_MODE_RATIO`, must be given).
 
     Returns
     -------
     Shaper
-        With ``params`` the design parameters and the ones the design fixes.
+        With ``params`` the design parameters and the ones the design fixes; a convolved
+        shaper (two-mode) with its one-mode ``factors``.
 
     Raises
     ------
     InputError
         Naming the parameter and its range for anything out of range; for an unknown
-        shaper, a parameter it does not take, or a damping ratio above ``max_damping``.
+        shaper, a parameter it does not take, a required parameter missing, or a damping
+        ratio above ``max_damping``.
 
     Examples
     --------
@@ -576,6 +697,9 @@ def design(name: str | ShaperType, omega_n: float, damping: float = 0.0, **param
     ([0.25, 0.5, 0.25], [0.0, 1.0, 2.0])
     >>> design("umzv", 1.0).params["deflection_ratio"]
     0.5
+    >>> sh = design("two-mode", 1.0, second_mode_ratio=3.0)
+    >>> [f.name for f in sh.factors], round(sh.gain, 12), float(sh.residual(3.0)) < 1e-12
+    (['mumzv', 'zv'], 0.6, True)
     """
     key = shaper_type(name).value
     entry = SHAPERS[key]
@@ -586,6 +710,9 @@ def design(name: str | ShaperType, omega_n: float, damping: float = 0.0, **param
     if unknown:
         takes = ", ".join(known) if known else "no parameters"
         raise InputError(f"{key}: unknown parameter {', '.join(unknown)} (it takes {takes})")
+    missing = [p for p in entry.params if p.default is None and params.get(p.name) is None]
+    if missing:
+        raise InputError(f"{key}: {', '.join(f'{p.name} ({p.description})' for p in missing)} is required")
     values = {p.name: p.check(key, params.get(p.name, p.default)) for p in entry.params}
     if damping > entry.max_damping:
         raise InputError(
@@ -593,4 +720,5 @@ def design(name: str | ShaperType, omega_n: float, damping: float = 0.0, **param
             f" this shaper supports"
         )
     amplitudes, times = entry.function(omega_n, damping, **values)
-    return Shaper(key, amplitudes, times, omega_n, damping, {**values, **entry.fixed_params})
+    factors = entry.factors(omega_n, damping, **values) if entry.factors is not None else ()
+    return Shaper(key, amplitudes, times, omega_n, damping, {**values, **entry.fixed_params}, factors)

@@ -1,7 +1,8 @@
 """Which command-line option feeds which shaper parameter, read from the shaper table.
 
-Each :class:`~.defs.Param` names its option (``--dl``, ``--tolerance``); the functions
-here find a parameter's owner from that, check option values against the parameter's
+Each :class:`~.defs.Param` names its option (``--dl``, ``--tolerance``); one parameter
+may be shared by several shapers (MUMZV's D_L is also the two-mode shaper's, fed by the
+same ``--dl``). The functions here find a parameter's owners from that, check option values against the parameter's
 range (messages start with the option) and resolve defaults, so no command tests a
 shaper's name.
 """
@@ -16,8 +17,18 @@ from .defs import SHAPERS, Param, ShaperDef, ShaperType, default_params, shaper_
 __all__ = ["option_owner", "params_from_options", "shaper_params", "option_help"]
 
 
+def _owners(option: str) -> list[ShaperDef]:
+    return [entry for entry in SHAPERS.values() if any(p.option == option for p in entry.params)]
+
+
+def _names(entries: list[ShaperDef], upper: bool = False) -> str:
+    names = [e.name.upper() if upper else e.name for e in entries]
+    return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} and {names[-1]}"
+
+
 def option_owner(option: str) -> tuple[ShaperDef, Param]:
-    """The shaper and parameter that a CLI option feeds.
+    """The shaper and parameter that a CLI option feeds (the first shaper in table order
+    that takes the parameter, if several share it).
 
     Parameters
     ----------
@@ -36,7 +47,7 @@ def option_owner(option: str) -> tuple[ShaperDef, Param]:
     """
     for entry in SHAPERS.values():
         for param in entry.params:
-            if param.option == option:
+            if option and param.option == option:
                 return entry, param
     raise KeyError(option)
 
@@ -81,7 +92,9 @@ def params_from_options(
             raise InputError(f"{option}: not an option of any shaper") from None
         if option not in takes:
             if strict:
-                raise InputError(f"{option}: only the {owner.name} shaper takes it ({type_option} is {entry.name})")
+                owners = _owners(option)
+                verb = "shaper takes" if len(owners) == 1 else "shapers take"
+                raise InputError(f"{option}: only the {_names(owners)} {verb} it ({type_option} is {entry.name})")
             param.check(option, value)
             continue
         params[param.name] = param.check(option, value)
@@ -131,7 +144,8 @@ def option_help(option: str) -> str:
     Returns
     -------
     str
-        E.g. ``"MUMZV deflection ratio D_L: ... in (0, 0.5]. [default: 0.3]"``.
+        E.g. ``"MUMZV and TWO-MODE deflection ratio D_L: ... in (0, 0.5]. [default: 0.3]"``.
     """
-    owner, param = option_owner(option)
-    return f"{owner.name.upper()} {param.help}, in {param.range_text}. [default: {param.default:g}]"
+    _, param = option_owner(option)
+    default = "required" if param.default is None else f"default: {param.default:g}"
+    return f"{_names(_owners(option), upper=True)} {param.help}, in {param.range_text}. [{default}]"
