@@ -39,3 +39,24 @@ def test_mujoco_and_pybullet_agree_on_random_cranes(engine):
     out = compare(range(8), ("mujoco", "pybullet"))
     assert out["agree"] >= 0.95 * out["total"], out["disagreements"]
     assert np.percentile(out["swing"], 95) <= 0.02
+
+
+RT30 = Path(__file__).resolve().parent / "data" / "rt-30t.yaml"
+
+
+@pytest.mark.parametrize("radius", [7.0, 8.0, 10.0])
+def test_the_tall_rough_terrain_crane_rocks_and_lands_in_both_engines(radius):
+    """The 31 m boom of the RT-30 on its 6 m rope at 11 deg/s (half its drive max), rated
+    load: PyBullet and MuJoCo rock the carrier (0.06-0.19 deg) and land; the reduced-order
+    engine tipped until its rocking carrier counted the rope's line of action pivoting about
+    the inertial load, the load at the tip and the boom's own inertia."""
+    from crane_advisor import Crane, load_spec
+    from crane_advisor.chart import chart_cell
+    from crane_advisor.engines import simulate
+    from crane_advisor.slewing import SlewCase
+
+    crane = Crane.from_spec(load_spec(RT30))
+    case = SlewCase(31.0, radius, chart_cell(crane, 31.0, radius).rated_load_kg, 11.0)
+    pendulum, pybullet = simulate(crane, case, "pendulum"), simulate(crane, case, "pybullet")
+    assert not pybullet.tipped and pybullet.lift_off_time_s is not None  # it does rock
+    assert pendulum.tipped == pybullet.tipped
