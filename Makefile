@@ -10,7 +10,7 @@ BIN := $(VENV)/bin
 $(BIN)/crane-advisor: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test,mujoco]'
+	$(BIN)/python -m pip install --quiet -e '.[test,mujoco,dask]'
 	touch $@
 
 demo: $(BIN)/crane-advisor

@@ -10,6 +10,7 @@ BENCHMARKS = [
     ("bench_simulation.py", []),
     ("bench_envelope.py", ["--engine", "pybullet"]),
     ("bench_envelope.py", ["--engine", "pendulum"]),
+    ("bench_dask.py", []),  # skipped without the optional extra crane-advisor[dask]
 ]
 for name, argv in BENCHMARKS:
     print(f"\n## {name} {' '.join(argv)}", flush=True)

@@ -1,4 +1,8 @@
-"""``envelope`` and ``report``: the dynamic safe-speed sweep and the advisory PDF."""
+"""``envelope`` and ``report``: the dynamic safe-speed sweep and the advisory PDF.
+
+``envelope`` takes several specs (and ``--all-configs``) into one table, a fleet: its
+rows then start with the crane and the configuration. Both commands run their
+simulations on a dask.distributed cluster with ``--scheduler``."""
 
 from __future__ import annotations
 
@@ -30,6 +34,8 @@ from .options import (
 )
 
 if TYPE_CHECKING:
+    from rich.table import Table
+
     from ..crane import Crane
     from ..envelope import Envelope, EnvelopeSettings, ScanResult
     from ..formatting import UnitSystem
@@ -39,6 +45,16 @@ __all__ = ["envelope", "report"]
 EngineOpt = Annotated[Engine, typer.Option("--engine", help="pybullet (the answer), pendulum (fast first pass) or mujoco (a check on the answer; optional extra).")]
 #: The files ``--plots`` writes per figure.
 PLOT_SUFFIXES = (".png", ".pdf")
+SpecsArg = Annotated[
+    list[Path],
+    typer.Argument(help="Crane spec YAML files (see crane_specs/); several make one fleet table.", show_default=False,
+                   metavar="SPEC..."),
+]
+AllConfigsOpt = Annotated[bool, typer.Option("--all-configs", help="Sweep every configuration of each spec (one fleet table, with crane and configuration columns).")]
+SchedulerOpt = Annotated[
+    str | None,
+    typer.Option("--scheduler", help="Run the simulations on a dask.distributed cluster: a scheduler's address (tcp://host:8786), or 'local' for a local cluster of --jobs single-thread workers (optional extra: pip install 'crane-advisor[dask]').", metavar="ADDRESS"),
+]
 BoomLengthsOpt = Annotated[
     list[str] | None,
     typer.Option("--boom-length", help="Restrict to this boom length (m or unit); repeat for several.", metavar="L"),
@@ -46,7 +62,7 @@ BoomLengthsOpt = Annotated[
 
 
 def envelope(
-    spec_file: SpecArg,
+    spec_files: SpecsArg,
     boom_length: BoomLengthsOpt = None,
     engine: EngineOpt = Engine.PYBULLET,
     jobs: JobsOpt = None,
@@ -64,38 +80,54 @@ def envelope(
     plots: Annotated[Path | None, typer.Option("--plots", help="Write the seed's Fig. 3a, 4 and 7 as PNG and PDF into this folder.", metavar="DIR")] = None,
     units: UnitsOpt = Units.SI,
     config: ConfigOpt = None,
+    all_configs: AllConfigsOpt = False,
+    scheduler: SchedulerOpt = None,
 ) -> None:
     """Dynamic safe-speed envelope: for every chart cell at its rated load, the failure
     map (unshaped 90 deg slews at fractions of max speed) and the maximum safe slew speed
     without and with shaping - the largest speed with every scanned speed below it safe.
+    Several specs (or --all-configs) make one fleet table.
     """
     from ..chart import load_chart
+    from ..errors import CraneAdvisorError, InputError
     from ..files import check_output, check_output_dir, output_errors, write_atomic
     from ..formatting import UnitSystem
     from ..plots import envelope_figures, save_figure
     from ..shapers import ShaperType, shaper_params
 
-    inputs = _inputs(spec_file, no_cache, cache_dir)
+    fleet = len(spec_files) > 1 or all_configs
+    if all_configs and config is not None:
+        raise InputError("--all-configs: sweeps every configuration; leave out --config")
+    if plots is not None and fleet:
+        raise InputError("--plots: the figures are of one crane: give one spec and no --all-configs")
+    _check_scheduler(scheduler, jobs)
+    inputs = _inputs(spec_files, no_cache, cache_dir)
     if csv_file is not None:
         check_output(csv_file, inputs, "--csv")
     if plots is not None:
         check_output_dir(plots, inputs, "--plots", PLOT_SUFFIXES)
-    crane = load_crane(spec_file, config)
     shaper_type = shaper or ShaperType.MUMZV
-    settings = _settings(
-        crane, boom_length, engine=engine, load_fraction=load_fraction,
-        speed_fractions=_fractions(speed_fractions), scan_step=scan_step, resolution=resolution,
-        scan_limit=scan_limit, shaper=shaper_type, shaper_params=tuple(shaper_params(shaper_type, dl=dl).items()),
-    )
-    result = _run_envelope(crane, settings, jobs, no_cache, cache_dir)
+    sweeps = []
+    for path, crane in _cranes(spec_files, config, all_configs):
+        try:
+            settings = _settings(
+                crane, boom_length, engine=engine, load_fraction=load_fraction,
+                speed_fractions=_fractions(speed_fractions), scan_step=scan_step, resolution=resolution,
+                scan_limit=scan_limit, shaper=shaper_type, shaper_params=tuple(shaper_params(shaper_type, dl=dl).items()),
+            )
+        except CraneAdvisorError as error:
+            raise (type(error)(f"{path}: {error}") if fleet else error) from None
+        sweeps.append((path, crane, settings))
+    results = _run_envelopes([(c, s) for _, c, s in sweeps], jobs, no_cache, cache_dir, scheduler)
+    entries = [(path, crane, result) for (path, crane, _), result in zip(sweeps, results)]
     if csv_file is not None:
         with output_errors(csv_file, "--csv"):
-            write_atomic(csv_file, result.to_csv())
+            write_atomic(csv_file, _fleet_csv(entries) if fleet else results[0].to_csv())
         written(csv_file)
-    chart = load_chart(crane)
-    u = UnitSystem(units, chart_rounding=True, keep_apart=[chart.radii_m, chart.boom_lengths_m])
+    u = UnitSystem(units)
     if plots is not None:
-        for name, fig in envelope_figures(chart, result, u):
+        crane, result = sweeps[0][1], results[0]
+        for name, fig in envelope_figures(load_chart(crane), result, u):
             for suffix in PLOT_SUFFIXES:
                 path = Path(plots) / f"{name}{suffix}"
                 check_output(path, inputs, "--plots")  # the exact file, now that its name is known
@@ -103,9 +135,9 @@ def envelope(
                     save_figure(fig, path)
                 written(path)
     if as_json:
-        print_json(result.to_dict())
+        print_json(_fleet_dict(entries) if fleet else results[0].to_dict())
         return
-    _print_envelope(result, u)
+    _print_envelopes([(crane.configuration_name, result) for _, crane, result in entries], u, fleet)
 
 
 def report(
@@ -119,6 +151,7 @@ def report(
     cache_dir: CacheDirOpt = None,
     date: Annotated[str | None, typer.Option("--date", help="Date printed in the advisory, YYYY-MM-DD (default: today). Same inputs and date: the same PDF, byte for byte.", metavar="YYYY-MM-DD")] = None,
     config: ConfigOpt = None,
+    scheduler: SchedulerOpt = None,
 ) -> None:
     """Operator advisory PDF: static load chart, max safe slew speed per configuration
     without and with shaping (deg/s and rpm), failure map and dynamic-limit figures,
@@ -132,12 +165,13 @@ def report(
     from ..files import check_output, output_errors, write_atomic
     from ..report import render_report
 
-    check_output(output, _inputs(spec_file, no_cache, cache_dir), "-o")
+    _check_scheduler(scheduler, jobs)
+    check_output(output, _inputs([spec_file], no_cache, cache_dir), "-o")
     crane = load_crane(spec_file, config)
     when = parse_date(date)
     lengths = [quantity(b, "m", "--boom-length") for b in boom_length] if boom_length else None
     settings = advisory_settings(crane, engine, lengths)
-    result = _run_envelope(crane, settings, jobs, no_cache, cache_dir)
+    result = _run_envelopes([(crane, settings)], jobs, no_cache, cache_dir, scheduler)[0]
     err = err_console()
     advisory = build_advisory(spec_file, engine=engine, config=config, boom_lengths=lengths, date=when,
                               envelope=result,
@@ -150,17 +184,45 @@ def report(
     err.print(f"wrote {output} ({pages} pages, {len(pdf) / 1024:.0f} KiB)", markup=False)
 
 
-def _inputs(spec_file: Path, no_cache: bool, cache_dir: Path | None) -> list[Path]:
-    """What an output must not overwrite: the spec and the files of the result cache."""
+def _check_scheduler(scheduler: str | None, jobs: int | None) -> None:
+    """Refuse an unusable --scheduler (no dask extra, --jobs with an address) before any work."""
+    if scheduler is not None:
+        from ..envelope.cluster import check_scheduler
+
+        check_scheduler(scheduler, jobs, prefix="--")
+
+
+def _inputs(spec_files: list[Path], no_cache: bool, cache_dir: Path | None) -> list[Path]:
+    """What an output must not overwrite: the specs and the files of the result cache."""
     if no_cache:
-        return [spec_file]
+        return list(spec_files)
     from ..envelope import default_cache_dir
 
     folder = cache_dir or default_cache_dir()
     try:
-        return [spec_file, *(p for p in folder.iterdir() if p.is_file())]
+        return [*spec_files, *(p for p in folder.iterdir() if p.is_file())]
     except OSError:  # no cache yet (or unusable: the sweep says so)
-        return [spec_file]
+        return list(spec_files)
+
+
+def _cranes(spec_files: list[Path], config: str | None, all_configs: bool) -> list[tuple[Path, "Crane"]]:
+    """Each spec's crane in ``config`` (or, with ``all_configs``, in each of its
+    configurations), in order; with several specs an error names the spec."""
+    from ..crane import Crane
+    from ..errors import InputError
+    from ..spec import load_spec
+
+    out = []
+    for path in spec_files:
+        if not all_configs:
+            try:
+                out.append((path, load_crane(path, config)))
+            except InputError as error:  # --config: not in this spec (a SpecError names the file)
+                raise (InputError(f"{path}: {error}") if len(spec_files) > 1 else error) from None
+            continue
+        spec = load_spec(path)
+        out += [(path, Crane.from_spec(spec, c.name)) for c in spec.configurations] or [(path, Crane.from_spec(spec))]
+    return out
 
 
 def _fractions(text: str) -> tuple[float, ...]:
@@ -189,10 +251,10 @@ def _settings(crane: "Crane", boom_lengths: list[str] | None, **fields: object) 
         raise InputError("; ".join(e["msg"].removeprefix("Value error, ") for e in error.errors())) from None
 
 
-def _run_envelope(crane: "Crane", settings: "EnvelopeSettings", jobs: int | None, no_cache: bool,
-                  cache_dir: Path | None) -> "Envelope":
-    """compute_envelope with a rich progress bar on stderr; Ctrl-C keeps what finished,
-    says how to resume and exits 130."""
+def _run_envelopes(sweeps: list[tuple["Crane", "EnvelopeSettings"]], jobs: int | None, no_cache: bool,
+                   cache_dir: Path | None, scheduler: str | None) -> list["Envelope"]:
+    """compute_envelope (compute_envelopes for several sweeps) with a rich progress bar
+    on stderr; Ctrl-C keeps what finished, says how to resume and exits 130."""
     from rich.progress import (
         BarColumn,
         Progress,
@@ -202,7 +264,7 @@ def _run_envelope(crane: "Crane", settings: "EnvelopeSettings", jobs: int | None
         TimeRemainingColumn,
     )
 
-    from ..envelope import compute_envelope, default_cache_dir
+    from ..envelope import compute_envelope, compute_envelopes, default_cache_dir
 
     cache = None if no_cache else (cache_dir or default_cache_dir())
     err = err_console()
@@ -210,10 +272,16 @@ def _run_envelope(crane: "Crane", settings: "EnvelopeSettings", jobs: int | None
     with Progress(TextColumn("sweep"), BarColumn(), TaskProgressColumn(), TimeElapsedColumn(),
                   TextColumn("eta"), TimeRemainingColumn(), console=err, transient=True) as bar:
         task = bar.add_task("sweep", total=None)
+        def progress(done: int, total: int) -> None:
+            bar.update(task, completed=done, total=total)
+
         try:
-            result = compute_envelope(crane, settings, jobs=jobs, cache_dir=cache,
-                                      progress=lambda done, total: bar.update(task, completed=done, total=total),
-                                      warn=warnings.append)
+            if len(sweeps) == 1:
+                results = [compute_envelope(*sweeps[0], jobs=jobs, cache_dir=cache, progress=progress,
+                                            warn=warnings.append, scheduler=scheduler)]
+            else:
+                results = compute_envelopes(sweeps, jobs=jobs, cache_dir=cache, progress=progress,
+                                            warn=warnings.append, scheduler=scheduler)
         except KeyboardInterrupt:
             interrupted = True
         else:
@@ -227,44 +295,93 @@ def _run_envelope(crane: "Crane", settings: "EnvelopeSettings", jobs: int | None
         raise typer.Exit(130)
     for message in warnings:
         warning(message)
-    source = f"{result.cached} from the cache ({cache})" if cache else "no cache (--no-cache)"
-    err.print(f"{result.simulations} simulations run, {source}, {result.repeated} repeated within this run",
-              highlight=False)
-    return result
+    run, cached, repeated = (sum(getattr(r, name) for r in results) for name in ("simulations", "cached", "repeated"))
+    source = f"{cached} from the cache ({cache})" if cache else "no cache (--no-cache)"
+    where = "" if scheduler is None else f" on {'a local cluster' if scheduler == 'local' else scheduler}"
+    err.print(f"{run} simulations run{where}, {source}, {repeated} repeated within this run", highlight=False)
+    return results
 
 
-def _print_envelope(result: "Envelope", u: "UnitSystem") -> None:
+def _fleet_dict(entries: list[tuple[Path, "Crane", "Envelope"]]) -> dict:
+    """A fleet as plain data: each crane (its spec, configuration, digest, settings), and
+    one list of rows, each starting with its crane and configuration."""
+    cranes, rows = [], []
+    for path, crane, result in entries:
+        data = result.to_dict()
+        rows += [{"crane": result.crane, "configuration": crane.configuration_name, **row} for row in data.pop("rows")]
+        cranes.append({"crane": data.pop("crane"), "configuration": crane.configuration_name, "spec": str(path), **data})
+    return {"cranes": cranes, "rows": rows}
+
+
+def _fleet_csv(entries: list[tuple[Path, "Crane", "Envelope"]]) -> str:
+    """One CSV of the fleet: the envelope's columns after crane and configuration."""
+    import csv
+
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    for n, (_, crane, result) in enumerate(entries):
+        header, *rows = csv.reader(io.StringIO(result.to_csv()))
+        if n == 0:
+            writer.writerow(["crane", "configuration", *header])
+        writer.writerows([result.crane, crane.configuration_name or "", *row] for row in rows)
+    return out.getvalue()
+
+
+def _print_envelopes(entries: list[tuple[str | None, "Envelope"]], u: "UnitSystem", fleet: bool) -> None:
+    """The speed table (one for the fleet, with crane and configuration columns) and each
+    envelope's failure map; ``entries`` are (configuration name, envelope)."""
     from rich.table import Table
 
     from ..formatting import fmt_length, fmt_mass
 
     out = console()
-    limit = result.settings.scan_limit * result.max_speed_deg_s
-    table = Table(
-        title=f"{result.crane}: maximum safe slew speed for a {result.settings.end_deg - result.settings.start_deg:g} deg slew"
-        f" ({result.settings.start_deg:g} -> {result.settings.end_deg:g} deg), engine {result.settings.engine}",
-        caption=f"max safe speed: every scanned speed up to it was safe (scan step {100 * result.settings.scan_step:g} %,"
-        f" resolution {100 * result.settings.resolution:g} % of the {result.max_speed_deg_s:.1f} deg/s max);"
-        f" '>=' = safe up to the scan limit {limit:.1f} deg/s. Swing and time at that speed.",
-    )
+    first = entries[0][1]
+    settings = first.settings
+    slew = (f"maximum safe slew speed for a {settings.end_deg - settings.start_deg:g} deg slew"
+            f" ({settings.start_deg:g} -> {settings.end_deg:g} deg), engine {settings.engine}")
+    scan = f"max safe speed: every scanned speed up to it was safe (scan step {100 * settings.scan_step:g} %, resolution {100 * settings.resolution:g} %"
+    if fleet:
+        table = Table(title=f"{len(entries)} cranes and configurations: {slew}",
+                      caption=f"{scan} of each crane's max); '>=' = safe up to the scan limit, {settings.scan_limit:g} x the max."
+                      " Swing and time at that speed.")
+        table.add_column("crane")
+        table.add_column("configuration")
+    else:
+        limit = settings.scan_limit * first.max_speed_deg_s
+        table = Table(title=f"{first.crane}: {slew}",
+                      caption=f"{scan} of the {first.max_speed_deg_s:.1f} deg/s max);"
+                      f" '>=' = safe up to the scan limit {limit:.1f} deg/s. Swing and time at that speed.")
     for col in (f"boom ({u.length_unit})", f"radius ({u.length_unit})", f"load ({u.mass_unit})",
                 "unshaped max (deg/s | rpm)", "shaped max (deg/s | rpm)", "peak swing U | S (deg)",
                 "90 deg time U | S (s)", "time change"):
         table.add_column(col, justify="right")
-    for row in result.rows:
-        head = [fmt_length(row.boom_length_m, u), fmt_length(row.radius_m, u)]
-        if row.unshaped is None or row.shaped is None:
-            table.add_row(*head, "-", row.note or "", "", "", "", "")
-            continue
-        unshaped, shaped = row.unshaped, row.shaped
-        change = row.completion_time_reduction
-        table.add_row(*head, fmt_mass(row.load_kg, u), _speed(unshaped), _speed(shaped),
-                      _pair(unshaped.peak_swing_deg, shaped.peak_swing_deg, "{:.1f}"),
-                      _pair(unshaped.completion_time_s, shaped.completion_time_s, "{:.2f}"),
-                      "-" if change is None else f"{-100 * change:+.0f} %")
+    for configuration, result in entries:
+        lead = [result.crane, configuration or "-"] if fleet else []
+        for n, row in enumerate(result.rows):
+            head = [*lead, fmt_length(row.boom_length_m, u), fmt_length(row.radius_m, u)]
+            last = fleet and n == len(result.rows) - 1  # a rule under each crane of a fleet
+            if row.unshaped is None or row.shaped is None:
+                table.add_row(*head, "-", row.note or "", "", "", "", "", end_section=last)
+                continue
+            unshaped, shaped = row.unshaped, row.shaped
+            change = row.completion_time_reduction
+            table.add_row(*head, fmt_mass(row.load_kg, u), _speed(unshaped), _speed(shaped),
+                          _pair(unshaped.peak_swing_deg, shaped.peak_swing_deg, "{:.1f}"),
+                          _pair(unshaped.completion_time_s, shaped.completion_time_s, "{:.2f}"),
+                          "-" if change is None else f"{-100 * change:+.0f} %", end_section=last)
     out.print(table)
+    for configuration, result in entries:
+        name = f"{result.crane}, {configuration}" if configuration else result.crane
+        out.print(_failure_grid(result, u, f"Failure map of {name}" if fleet else "Failure map"))
+
+
+def _failure_grid(result: "Envelope", u: "UnitSystem", title: str) -> "Table":
+    from rich.table import Table
+
+    from ..formatting import fmt_length
+
     fractions = [f"{f:g}" for f in result.settings.speed_fractions]
-    grid = Table(title="Failure map: unshaped slews at the rated load (ok / TIP), per fraction of max slew speed",
+    grid = Table(title=f"{title}: unshaped slews at the rated load (ok / TIP), per fraction of max slew speed",
                  caption="TIP at a statically safe load: the crane is dynamically unsafe at that speed without shaping.")
     grid.add_column(f"radius ({u.length_unit})", justify="right")
     lengths = sorted({r.boom_length_m for r in result.rows})
@@ -280,7 +397,7 @@ def _print_envelope(result: "Envelope", u: "UnitSystem") -> None:
             points = found.failure_map
             cells.append(" ".join(f"{100 * float(f):g}%:{'TIP' if points[f].tipped else 'ok'}" for f in fractions))
         grid.add_row(fmt_length(radius, u), *cells)
-    out.print(grid)
+    return grid
 
 
 def _speed(scan: "ScanResult") -> str:

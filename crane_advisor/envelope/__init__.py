@@ -10,11 +10,13 @@ a fraction of the tipping load) a sweep finds
 
 Every simulation is cached on disk (:mod:`.cache`) the moment it finishes, so a rerun
 is instant and an interrupted sweep resumes without losing finished work
-(:mod:`.runner`). Settings and rows are pydantic models (:mod:`.settings`).
+(:mod:`.runner`); the scans may run on a dask.distributed cluster instead of local worker
+processes (:mod:`.cluster`, an optional extra). Settings and rows are pydantic models
+(:mod:`.settings`).
 """
 
 from .cache import ResultCache, case_key, code_version, default_cache_dir
-from .runner import compute_envelope, plan_cells
+from .runner import compute_envelope, compute_envelopes, plan_cells
 from .scan import scan_max_safe_speed
 from .settings import Envelope, EnvelopeRow, EnvelopeSettings, FailurePoint, NotSimulated, ScanResult
 
@@ -29,6 +31,7 @@ __all__ = [
     "case_key",
     "code_version",
     "compute_envelope",
+    "compute_envelopes",
     "default_cache_dir",
     "plan_cells",
     "scan_max_safe_speed",

@@ -1,10 +1,12 @@
-"""Running a sweep: plan the chart cells, run the scans in worker processes, keep
-every simulation in the cache the moment it finishes.
+"""Running a sweep: plan the chart cells, run the scans in worker processes (or on a
+dask.distributed cluster, :mod:`.cluster`), keep every simulation in the cache the
+moment it finishes.
 
 Results do not depend on the number of worker processes: each simulation is
 deterministic (its world is rebuilt) and each scan is sequential. Nor do they depend on
 the cache: a cache problem, in this process or a worker, is reported once through
-``warn`` and the sweep goes on without it (:mod:`.cache`).
+``warn`` and the sweep goes on without it (:mod:`.cache`). One run may sweep several
+cranes (a fleet): their scans share the workers and the progress total.
 
 Worker processes and the manager process die with the process that started them: on
 Linux the kernel sends them SIGKILL (``PR_SET_PDEATHSIG``), and everywhere a watchdog
@@ -21,7 +23,7 @@ import signal
 import sys
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
@@ -40,7 +42,7 @@ from .cache import ResultCache, SimRecord, _python_warning, case_key, code_versi
 from .scan import round_speed, scan_budget, scan_max_safe_speed
 from .settings import Envelope, EnvelopeRow, EnvelopeSettings, FailurePoint, NotSimulated, ScanResult
 
-__all__ = ["plan_cells", "compute_envelope"]
+__all__ = ["plan_cells", "compute_envelope", "compute_envelopes"]
 
 
 def plan_cells(crane: Crane, settings: EnvelopeSettings) -> list[EnvelopeRow]:
@@ -98,15 +100,33 @@ def plan_cells(crane: Crane, settings: EnvelopeSettings) -> list[EnvelopeRow]:
 # --- workers ----------------------------------------------------------------------------
 
 
+def _lookup(key: str, memo: dict[str, SimRecord] | None, get: Callable[[str], SimRecord | None],
+           compute: Callable[[], SimRecord]) -> tuple[SimRecord, str]:
+    """The record of ``key`` and where it came from: this run's ``memo`` (``"repeat"``),
+    else ``get`` (``"cached"``), else ``compute`` (``"run"``, which stores it); it then
+    joins the memo (None: no memo)."""
+    record = None if memo is None else memo.get(key)
+    source = "repeat"
+    if record is None:
+        record, source = get(key), "cached"
+    if record is None:
+        record, source = compute(), "run"
+    if memo is not None:
+        memo[key] = record
+    return record, source
+
+
 class _Worker:
-    """One process's simulator, cache connection and memo of this run's results."""
+    """One process's simulator, cache connection and memo of this run's results, for one
+    crane (the ``sweep``-th of the run) and engine."""
 
     def __init__(self, spec_json: str, config: str | None, engine: Engine, cache_dir: str | None, version: str,
-                 messages: Any, memo: bool) -> None:
+                 messages: Any, memo: bool, sweep: int = 0) -> None:
         self.crane = Crane.from_spec(CraneSpec.model_validate_json(spec_json), config)
         self.engine = Engine(engine)
         self.version = version
         self.messages = messages
+        self.sweep = sweep
         warn = None if messages is None else lambda text: messages.put(("warning", text))
         self.cache = ResultCache(None if cache_dir is None else Path(cache_dir), warn=warn)
         self.memo: dict[str, SimRecord] | None = {} if memo else None
@@ -115,20 +135,17 @@ class _Worker:
     def simulate(self, case: SlewCase) -> SimRecord:
         """The record of ``case``: from this run's memo, the cache, or a new simulation."""
         key = case_key(self.crane.digest, self.engine.value, self.version, case.key())
-        record = None if self.memo is None else self.memo.get(key)
-        source = "repeat"
-        if record is None:
-            record, source = self.cache.get(key), "cached"
-        if record is None:
+
+        def run() -> SimRecord:
             if self._simulator is None:
                 self._simulator = open_simulator(self.engine)
-            result = run_refined(self._simulator, self.crane, case)
-            record, source = SimRecord.model_validate(result.to_dict()), "run"
+            record = SimRecord.model_validate(run_refined(self._simulator, self.crane, case).to_dict())
             self.cache.put(key, record)
-        if self.memo is not None:
-            self.memo[key] = record
+            return record
+
+        record, source = _lookup(key, self.memo, self.cache.get, run)
         if self.messages is not None:
-            self.messages.put(source)
+            self.messages.put((source, self.sweep))
         return record
 
     def close(self) -> None:
@@ -138,11 +155,13 @@ class _Worker:
         self.cache.close()
 
 
-_WORKER: list[_Worker] = []  # the current process's worker (pool initializer sets it)
+_WORKER: list[_Worker] = []  # the current process's workers, one per sweep (pool initializer sets them)
 
 
-def _worker_init(*args: Any) -> None:
-    _WORKER[:] = [_Worker(*args)]
+def _worker_init(sweeps: Sequence[tuple[str, str | None, Engine]], cache_dir: str | None, version: str,
+                 messages: Any, memo: bool) -> None:
+    _WORKER[:] = [_Worker(spec, config, engine, cache_dir, version, messages, memo, n)
+                  for n, (spec, config, engine) in enumerate(sweeps)]
 
 
 def _pool_init(parent: int, *args: Any) -> None:
@@ -189,15 +208,22 @@ def _safe(record: SimRecord) -> bool:
 
 @dataclass(frozen=True)
 class _Task:
-    index: int
+    sweep: int  # which crane of the run
+    index: int  # which of its planned rows
     plan: EnvelopeRow
     command: CommandKind  # UNSHAPED (with the failure map) or SHAPED
 
+    @property
+    def key(self) -> tuple[int, int, CommandKind]:
+        return self.sweep, self.index, self.command
 
-def _run_task(task: _Task, settings: EnvelopeSettings) -> tuple[int, CommandKind, dict[str, Any]]:
-    worker = _WORKER[0]
+
+def _scan(task: _Task, settings: EnvelopeSettings, max_speed: float,
+              simulate: Callable[[SlewCase], SimRecord]) -> dict[str, Any]:
+    """One task's work, in order: the failure map (unshaped only), then the scan, each
+    slew's record from ``simulate``; ``max_speed`` is the crane's drive max, deg/s.
+    Returns the failure map, the :class:`ScanResult` and the simulations asked for."""
     plan = task.plan
-    max_speed = worker.crane.drive.max_speed_deg_s
     assert plan.load_kg is not None
     base = SlewCase(plan.boom_length_m, plan.radius_m, plan.load_kg, max_speed, command=task.command,
                     shaper=settings.shaper, shaper_params=settings.shaper_params, start_deg=settings.start_deg,
@@ -206,7 +232,7 @@ def _run_task(task: _Task, settings: EnvelopeSettings) -> tuple[int, CommandKind
 
     def run(speed: float) -> SimRecord:
         out["sims"] += 1
-        return worker.simulate(base.with_(speed_deg_s=speed))
+        return simulate(base.with_(speed_deg_s=speed))
 
     if task.command is CommandKind.UNSHAPED:
         failure_map = {}
@@ -216,7 +242,9 @@ def _run_task(task: _Task, settings: EnvelopeSettings) -> tuple[int, CommandKind
             failure_map[f"{fraction:g}"] = FailurePoint(
                 speed_deg_s=speed, tipped=record.tipped, min_stability_margin=record.min_stability_margin)
         out["failure_map"] = failure_map
-    speed, at_speed, limited = scan_max_safe_speed(run, _safe, max_speed, settings)
+    unshaped = task.command is CommandKind.UNSHAPED
+    mapped = [round_speed(f * max_speed) for f in settings.speed_fractions] if unshaped else []
+    speed, at_speed, limited = scan_max_safe_speed(run, _safe, max_speed, settings, also=mapped)
     out["scan"] = ScanResult(
         max_safe_speed_deg_s=speed,
         scan_limited=limited,
@@ -225,7 +253,12 @@ def _run_task(task: _Task, settings: EnvelopeSettings) -> tuple[int, CommandKind
         residual_swing_deg=None if at_speed is None else at_speed.residual_swing_deg,
         min_stability_margin=None if at_speed is None else at_speed.min_stability_margin,
     )
-    return task.index, task.command, out
+    return out
+
+
+def _run_task(task: _Task, settings: EnvelopeSettings) -> tuple[tuple[int, int, CommandKind], dict[str, Any]]:
+    worker = _WORKER[task.sweep]
+    return task.key, _scan(task, settings, worker.crane.drive.max_speed_deg_s, worker.simulate)
 
 
 # --- the sweep --------------------------------------------------------------------------
@@ -239,6 +272,7 @@ def compute_envelope(
     progress: Callable[[int, int], None] | None = None,
     memo: bool = True,
     warn: Callable[[str], None] | None = None,
+    scheduler: str | None = None,
 ) -> Envelope:
     """Sweep every chart cell of ``crane``.
 
@@ -249,7 +283,8 @@ def compute_envelope(
     settings : EnvelopeSettings, optional
         Default: ``EnvelopeSettings()``.
     jobs : int, optional
-        Worker processes (default: all cores; 1 runs in this process).
+        Worker processes (default: all cores; 1 runs in this process). With
+        ``scheduler="local"``: the local cluster's workers.
     cache_dir : Path, optional
         Where finished simulations are kept (None: no cache).
     progress : callable, optional
@@ -263,44 +298,102 @@ def compute_envelope(
         aside, a folder that cannot be written, a full disk): the sweep goes on and its
         results are those of a run without a cache. Like ``progress`` it may be called
         from a helper thread. Default: a :class:`~crane_advisor.envelope.cache.CacheWarning`.
+    scheduler : str, optional
+        Run the scans on a dask.distributed cluster: a scheduler's address
+        (``"tcp://host:8786"``) or ``"local"`` for a local cluster of ``jobs`` workers
+        (:mod:`.cluster`; the optional extra ``crane-advisor[dask]``). None: this
+        machine's process pool.
 
     Returns
     -------
     Envelope
     """
-    crane = Crane.of(crane)
-    settings = settings or EnvelopeSettings()
-    jobs = jobs or os.cpu_count() or 1
-    if jobs < 1:
+    return compute_envelopes([(crane, settings or EnvelopeSettings())], jobs=jobs, cache_dir=cache_dir,
+                             progress=progress, memo=memo, warn=warn, scheduler=scheduler)[0]
+
+
+def compute_envelopes(
+    sweeps: Sequence[tuple[Crane | CraneSpec, EnvelopeSettings]],
+    jobs: int | None = None,
+    cache_dir: Path | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    memo: bool = True,
+    warn: Callable[[str], None] | None = None,
+    scheduler: str | None = None,
+) -> list[Envelope]:
+    """Sweep several cranes (a fleet) in one run: their scans share the workers, the
+    cache and one progress total. Each envelope equals :func:`compute_envelope`'s.
+
+    Parameters
+    ----------
+    sweeps : sequence of (Crane or CraneSpec, EnvelopeSettings)
+        Each crane (a spec is built into one) with what to sweep on it.
+    jobs : int, optional
+        As for :func:`compute_envelope`.
+    cache_dir : Path, optional
+        As for :func:`compute_envelope`.
+    progress : callable, optional
+        As for :func:`compute_envelope`, over all the sweeps.
+    memo : bool
+        As for :func:`compute_envelope`.
+    warn : callable, optional
+        As for :func:`compute_envelope`.
+    scheduler : str, optional
+        As for :func:`compute_envelope`.
+
+    Returns
+    -------
+    list of Envelope
+        One per sweep, in their order.
+    """
+    cranes = [Crane.of(crane) for crane, _ in sweeps]
+    settings = [s for _, s in sweeps]
+    if scheduler is not None:
+        from .cluster import check_scheduler
+
+        check_scheduler(scheduler, jobs)
+    workers = jobs or os.cpu_count() or 1
+    if workers < 1:
         raise InputError(f"jobs: must be at least 1, got {jobs}")
-    plans = plan_cells(crane, settings)
+    plans = [plan_cells(crane, s) for crane, s in zip(cranes, settings)]
     commands = (CommandKind.SHAPED, CommandKind.UNSHAPED)
-    tasks = [_Task(i, p, c) for i, p in enumerate(plans) if p.load_kg is not None for c in commands]
-    counter = _Counter(sum(scan_budget(settings, t.command is CommandKind.UNSHAPED) for t in tasks), progress,
-                       warn)
+    tasks = [_Task(n, i, p, c) for n, rows in enumerate(plans) for i, p in enumerate(rows) if p.load_kg is not None
+             for c in commands]
+    budget = sum(scan_budget(settings[t.sweep], t.command is CommandKind.UNSHAPED) for t in tasks)
+    counter = _Counter(budget, len(sweeps), progress, warn)
     usable = ResultCache(cache_dir, warn=counter.warning).prepare()  # None: no cache, reported
-    args = (crane.spec.model_dump_json(), crane.configuration_name, settings.engine,
-            None if usable is None else str(usable), code_version())
-    results: dict[tuple[int, CommandKind], dict[str, Any]] = {}
-    if jobs == 1 or len(tasks) <= 1:
-        _worker_init(*args, counter, memo)
-        try:
-            for task in tasks:
-                index, command, out = _run_task(task, settings)
-                results[(index, command)] = out
-                counter.task_done(task, out, settings)
-        finally:
-            _WORKER.pop().close()
+    results: dict[tuple[int, int, CommandKind], dict[str, Any]] = {}
+    if scheduler is not None:
+        from .cluster import run_on_cluster
+
+        run_on_cluster(scheduler, workers, tasks, cranes, settings, usable, memo, counter, results)
     else:
-        _run_parallel(tasks, settings, jobs, args, memo, counter, results)
-    rows = [_row(plan, results.get((i, CommandKind.UNSHAPED)), results.get((i, CommandKind.SHAPED)))
-            for i, plan in enumerate(plans)]
-    return Envelope(crane=crane.name, spec_digest=crane.digest, max_speed_deg_s=crane.drive.max_speed_deg_s,
-                    settings=settings, rows=rows, simulations=counter.counts["run"],
-                    cached=counter.counts["cached"], repeated=counter.counts["repeat"])
+        args = (tuple((c.spec.model_dump_json(), c.configuration_name, s.engine) for c, s in zip(cranes, settings)),
+                None if usable is None else str(usable), code_version())
+        if workers == 1 or len(tasks) <= 1:
+            _worker_init(*args, counter, memo)
+            try:
+                for task in tasks:
+                    key, out = _run_task(task, settings[task.sweep])
+                    results[key] = out
+                    counter.task_done(task, out, settings[task.sweep])
+            finally:
+                while _WORKER:
+                    _WORKER.pop().close()
+        else:
+            _run_parallel(tasks, settings, workers, args, memo, counter, results)
+    envelopes = []
+    for n, (crane, rows) in enumerate(zip(cranes, plans)):
+        done = [_row(plan, results.get((n, i, CommandKind.UNSHAPED)), results.get((n, i, CommandKind.SHAPED)))
+                for i, plan in enumerate(rows)]
+        counts = counter.counts[n]
+        envelopes.append(Envelope(crane=crane.name, spec_digest=crane.digest,
+                                  max_speed_deg_s=crane.drive.max_speed_deg_s, settings=settings[n], rows=done,
+                                  simulations=counts["run"], cached=counts["cached"], repeated=counts["repeat"]))
+    return envelopes
 
 
-def _run_parallel(tasks: list[_Task], settings: EnvelopeSettings, jobs: int, args: tuple, memo: bool,
+def _run_parallel(tasks: list[_Task], settings: list[EnvelopeSettings], jobs: int, args: tuple, memo: bool,
                   counter: "_Counter", results: dict) -> None:
     context = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
     # a manager's queue, not a multiprocessing.Queue: a worker killed while writing to a
@@ -317,11 +410,12 @@ def _run_parallel(tasks: list[_Task], settings: EnvelopeSettings, jobs: int, arg
             try:
                 with ProcessPoolExecutor(max_workers=min(jobs, len(pending)), mp_context=context,
                                          initializer=_pool_init, initargs=(os.getpid(), *args, messages, memo)) as pool:
-                    futures = {pool.submit(_run_task, t, settings): k for k, t in pending.items()}
+                    futures = {pool.submit(_run_task, t, settings[t.sweep]): k for k, t in pending.items()}
                     for future in as_completed(futures):
-                        index, command, out = future.result()
-                        results[(index, command)] = out
-                        counter.task_done(pending.pop(futures[future]), out, settings)
+                        key, out = future.result()
+                        results[key] = out
+                        task = pending.pop(futures[future])
+                        counter.task_done(task, out, settings[task.sweep])
             except BrokenProcessPool:
                 # a worker died (killed, out of memory): finished simulations are cached,
                 # so a fresh pool resumes the unfinished scans where they stopped
@@ -335,15 +429,15 @@ def _run_parallel(tasks: list[_Task], settings: EnvelopeSettings, jobs: int, arg
 
 
 class _Counter:
-    """Counts finished simulations (from workers' messages), reports progress, and
-    passes on each distinct cache warning once."""
+    """Counts finished simulations (from workers' messages) per sweep, reports progress,
+    and passes on each distinct cache warning once."""
 
-    def __init__(self, total: int, progress: Callable[[int, int], None] | None,
+    def __init__(self, total: int, sweeps: int, progress: Callable[[int, int], None] | None,
                  warn: Callable[[str], None] | None = None) -> None:
         self.total = total
         self.done = 0
         self.skipped = 0  # budget of the scans that ended before using it all
-        self.counts = {"run": 0, "cached": 0, "repeat": 0}
+        self.counts = [{"run": 0, "cached": 0, "repeat": 0} for _ in range(sweeps)]
         self.progress = progress
         self.warn = warn or _python_warning
         self.warned: list[str] = []
@@ -357,15 +451,16 @@ class _Counter:
             self.warned.append(text)
         self.warn(text)
 
-    def put(self, message: str | tuple[str, str]) -> None:
-        """Count one simulation, or pass on a ``("warning", text)`` (in-process runs use
-        the counter as the queue)."""
-        if isinstance(message, tuple):
+    def put(self, message: tuple[str, Any]) -> None:
+        """Count one simulation, ``(source, sweep)``, or pass on a ``("warning", text)``
+        (in-process runs use the counter as the queue)."""
+        if message[0] == "warning":
             self.warning(message[1])
             return
+        source, sweep = message
         with self._lock:
             self.done += 1
-            self.counts[message] += 1
+            self.counts[sweep][source] += 1
             self._report()
 
     def listen(self, messages: Any) -> None:
