@@ -10,19 +10,15 @@ cranes (a fleet): their scans share the workers and the progress total.
 
 Worker processes and the manager process die with the process that started them: on
 Linux the kernel sends them SIGKILL (``PR_SET_PDEATHSIG``), and everywhere a watchdog
-thread ends them when their parent process changes.
+thread ends them when their parent process changes (:mod:`crane_advisor.processes`).
 """
 
 from __future__ import annotations
 
-import ctypes
 import multiprocessing as mp
 import os
 import queue
-import signal
-import sys
 import threading
-import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
@@ -36,6 +32,7 @@ from ..commands import CommandKind
 from ..crane import Crane, clears_ground
 from ..engines import Engine, Simulator, open_simulator, run_refined
 from ..errors import InputError
+from ..processes import die_with_parent
 from ..slewing import SlewCase, slew_model
 from ..spec import CraneSpec
 from .cache import ResultCache, SimRecord, _python_warning, case_key, code_version
@@ -166,37 +163,8 @@ def _worker_init(sweeps: Sequence[tuple[str, str | None, Engine]], cache_dir: st
 
 def _pool_init(parent: int, *args: Any) -> None:
     """A pool worker's initializer: die with the ``parent`` process, then set up."""
-    _die_with_parent(parent)
+    die_with_parent(parent)
     _worker_init(*args)
-
-
-_PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
-
-
-def _die_with_parent(parent: int, pdeathsig: bool = True, poll_s: float = 0.5) -> None:
-    """End this process (a worker or the manager) when its ``parent`` process ends:
-    on Linux the kernel kills it (``prctl(PR_SET_PDEATHSIG, SIGKILL)``, if ``pdeathsig``);
-    everywhere a daemon thread exits it within ``poll_s`` of ``os.getppid()`` changing
-    (the orphan is adopted by init or a subreaper).
-
-    The kernel's "parent" is the thread that forked: the pool and the manager are
-    started and shut down by the thread running :func:`compute_envelope`, which
-    outlives them (no ``max_tasks_per_child``, so the pool's own thread never forks)."""
-    if pdeathsig and sys.platform.startswith("linux"):
-        try:
-            ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
-        except (OSError, AttributeError):
-            pass
-    if os.getppid() != parent:  # the parent died before the signal was asked for
-        os._exit(1)
-    threading.Thread(target=_watch_parent, args=(parent, poll_s), name="crane-advisor-parent-watch",
-                     daemon=True).start()
-
-
-def _watch_parent(parent: int, poll_s: float) -> None:
-    while os.getppid() == parent:
-        time.sleep(poll_s)
-    os._exit(1)
 
 
 def _safe(record: SimRecord) -> bool:
@@ -399,7 +367,7 @@ def _run_parallel(tasks: list[_Task], settings: list[EnvelopeSettings], jobs: in
     # a manager's queue, not a multiprocessing.Queue: a worker killed while writing to a
     # shared pipe would leave its lock held and block every other worker for good
     manager = SyncManager(ctx=context)
-    manager.start(initializer=_die_with_parent, initargs=(os.getpid(),))
+    manager.start(initializer=die_with_parent, initargs=(os.getpid(),))
     messages = manager.Queue()
     listener = threading.Thread(target=counter.listen, args=(messages,), daemon=True)
     listener.start()

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..errors import InputError
+from ..processes import die_with_parent
 from .closed_loop import profile_csv
 from .course import Course
 from .operator import OperatorParams, draw_participant
@@ -171,25 +172,10 @@ def _init_worker(spec_json: str, config: str | None, base: "SlewCase", course_js
 
     if parent is not None:
         signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C and ends the pool
-        _die_with_parent(parent)
+        die_with_parent(parent)
     _STATE.clear()
     _STATE.update(crane=Crane.from_spec(CraneSpec.model_validate_json(spec_json), config), base=base,
                   course=Course.model_validate_json(course_json), engine=engine, seed=seed, world=None)
-
-
-def _die_with_parent(parent: int) -> None:
-    """On Linux, ask the kernel to kill this worker when its parent dies."""
-    import ctypes
-    import signal
-    import sys
-
-    if sys.platform.startswith("linux"):
-        try:
-            ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG
-        except (OSError, AttributeError):
-            pass
-    if os.getppid() != parent:
-        os._exit(1)
 
 
 def _run_one(item: tuple[int, int, Mode]) -> TrialRecord:
