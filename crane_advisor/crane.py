@@ -44,12 +44,13 @@ GROUND_CLEARANCE = 0.02
 
 def clears_ground(crane: "Crane", pose: BoomPose) -> bool:
     """Whether the load of ``crane`` hangs clear of the ground with the boom at ``pose``:
-    boom-tip height minus rope at least :data:`GROUND_CLEARANCE` x rope.
+    boom-tip height minus the hanging length (rope, plus the rigging below the hook block
+    where the spec gives one) at least :data:`GROUND_CLEARANCE` x that length.
 
     Parameters
     ----------
     crane : Crane
-        The crane (its rope length).
+        The crane (its rope and rigging lengths).
     pose : BoomPose
         The boom's pose (its tip height).
 
@@ -57,8 +58,8 @@ def clears_ground(crane: "Crane", pose: BoomPose) -> bool:
     -------
     bool
     """
-    rope = crane.rope_length
-    return pose.tip_z - rope >= GROUND_CLEARANCE * rope
+    hanging = crane.hanging_length
+    return pose.tip_z - hanging >= GROUND_CLEARANCE * hanging
 
 
 @dataclass(frozen=True)
@@ -176,9 +177,37 @@ class Crane:
         >>> crane.with_rope(0.4).rope_length
         0.4
         """
+        return self._with_hoist_fields({"rope_length": rope_length_m}, "rope")
+
+    def with_hoist(self, **changes: float | None) -> "Crane":
+        """The same crane in the same configuration with other hoist fields.
+
+        Parameters
+        ----------
+        **changes : float or None
+            ``hoist`` fields by name (``rope_length``, ``hook_mass``, ``rigging_length``)
+            and their new values; None leaves a field as the spec has it.
+
+        Returns
+        -------
+        Crane
+            Built from the spec with those fields replaced (and validated again).
+
+        Examples
+        --------
+        >>> from crane_advisor.spec import load_spec
+        >>> crane = Crane.from_spec(load_spec("crane_specs/lab-crane.yaml"))
+        >>> double = crane.with_hoist(rope_length=0.42, rigging_length=0.15, hook_mass=0.2)
+        >>> double.hanging_length, double.hook_mass
+        (0.57, 0.2)
+        """
+        return self._with_hoist_fields({k: v for k, v in changes.items() if v is not None}, "hoist")
+
+    def _with_hoist_fields(self, changes: dict[str, float], source: str) -> "Crane":
+        """This crane rebuilt with the hoist fields ``changes``; a SpecError names ``source``."""
         data = self.spec.model_dump(exclude_unset=True)
-        data["hoist"] = {**data["hoist"], "rope_length": rope_length_m}
-        return Crane.from_spec(parse_spec(data, "rope"), self.configuration_name)
+        data["hoist"] = {**data["hoist"], **changes}
+        return Crane.from_spec(parse_spec(data, source), self.configuration_name)
 
     @classmethod
     def of(cls, crane_or_spec: "Crane | CraneSpec") -> "Crane":
@@ -278,13 +307,26 @@ class Crane:
 
     @property
     def rope_length(self) -> float:
-        """Boom-tip sheave to payload centre of mass, m."""
+        """Boom-tip sheave to payload centre of mass, m; with a :attr:`rigging_length`, to
+        the hook block."""
         return self.spec.hoist.rope_length
 
     @property
     def hook_mass(self) -> float:
-        """Hook block and rigging, kg (counts as load)."""
+        """Hook block and rigging, kg (counts as load); with a :attr:`rigging_length`, the
+        hook block hanging at the end of the rope."""
         return self.spec.hoist.hook_mass
+
+    @property
+    def rigging_length(self) -> float | None:
+        """Hook block to payload centre of mass, m (None: the load is one pendulum on the
+        rope, the hook block part of it)."""
+        return self.spec.hoist.rigging_length
+
+    @property
+    def hanging_length(self) -> float:
+        """Boom-tip sheave to payload centre of mass, m: the rope, plus the rigging if any."""
+        return self.rope_length + (self.rigging_length or 0.0)
 
     # -- boom -----------------------------------------------------------------------------
 

@@ -7,7 +7,8 @@ it from above (the smallest wins):
 
 * the payload swing, period ``T = 2 pi sqrt(l / g)``: at least :data:`STEPS_PER_SWING`
   steps a period (the recorder samples 64 a period; RK4 and PyBullet's semi-implicit
-  integrator keep the period within 0.1 % there);
+  integrator keep the period within 0.1 % there); a hook block with the payload slung
+  below it swings in two modes, and the same holds for the second, faster one;
 * the drive's rise time to full speed at its torque limit, ``t_r = V_max J / tau_max``:
   at least :data:`STEPS_PER_RISE` steps, so that the drive saturates for several steps
   and applies its full torque (over a single step it would ask for less, and the
@@ -61,11 +62,15 @@ class TimeScales:
         Time to reach the drive's max speed at its torque limit (None: not known here).
     rocking_s : float or None
         Carrier rocking time scale about its nearest tipping line (None: not known here).
+    second_mode_period_s : float or None
+        Period of the second swing mode of a double pendulum (hook block and payload);
+        None: one pendulum.
     """
 
     swing_period_s: float
     drive_rise_s: float | None = None
     rocking_s: float | None = None
+    second_mode_period_s: float | None = None
 
     @classmethod
     def of(cls, rope_length: float, gravity: float, drive_rise_s: float | None = None,
@@ -82,6 +87,8 @@ class TimeScales:
         (0.01, "PyBullet's contact solver")
         >>> round(TimeScales.of(0.05, 9.81).bound()[0], 6)
         0.007009
+        >>> TimeScales(1.45, second_mode_period_s=0.32).bound()
+        (0.005, "the second swing mode's period 0.32 s / 64")
         """
         limits = [(MAX_TIME_STEP_S, "PyBullet's contact solver"),
                   (self.swing_period_s / STEPS_PER_SWING,
@@ -92,6 +99,9 @@ class TimeScales:
         if self.rocking_s is not None:
             limits.append((self.rocking_s / STEPS_PER_ROCK,
                            f"the carrier's rocking time {self.rocking_s:.4g} s / {STEPS_PER_ROCK}"))
+        if self.second_mode_period_s is not None:
+            limits.append((self.second_mode_period_s / STEPS_PER_SWING,
+                           f"the second swing mode's period {self.second_mode_period_s:.4g} s / {STEPS_PER_SWING}"))
         return min(limits)
 
 

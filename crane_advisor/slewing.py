@@ -3,7 +3,10 @@ rigid-body model they derive from it, and the metrics of a trace.
 
 Conventions: angles inside are rad, outputs named ``*_deg`` are degrees; the trace's
 swing angles are the rope's inclination in the boom's radial plane (radial, positive
-outward) and across it (tangential, positive in the slew direction); the stability
+outward) and across it (tangential, positive in the slew direction); with a hook block
+and the payload slung below it (``hoist.rigging_length``: a double pendulum) the rope is
+the upper link, boom tip to hook, and the *payload swing* is the inclination of the
+lower link, hook to payload, from vertical (for one pendulum it is the rope's); the stability
 margin is the distance of the ground reaction's centre of pressure to the nearest
 tipping line divided by the same distance for the static crane at that slew angle
 (1 = as stable as at rest, 0 = on the tipping line).
@@ -24,7 +27,7 @@ from .geometry import BoomPose
 from .numerics import TimeScales, check_steps, check_time_step
 from .shapers import ShaperType, default_params, design
 from .stability import governing_tipping_load, pad_reactions
-from .swing import natural_frequency
+from .swing import double_pendulum_frequencies, natural_frequency
 
 __all__ = [
     "TIP_TILT_DEG",
@@ -76,7 +79,8 @@ class SlewCase:
     boom_length_m, radius_m : float
         The chart cell, m.
     load_kg : float
-        Hanging load, hook block included, kg.
+        Hanging load, hook block included, kg (with the crane's ``hoist.rigging_length``:
+        the payload below the hook is ``load_kg`` - ``hoist.hook_mass``).
     speed_deg_s : float
         Commanded peak slew speed, deg/s.
     command : CommandKind
@@ -204,7 +208,9 @@ class SlewModel:
     """Rigid-body quantities of one case, SI units.
 
     The slewing body is superstructure + boom (one rigid link); the hanging load is a
-    point mass on a massless rope. Inertias are about the slew axis.
+    point mass on a massless rope, or, with a rigging length, the hook block (a point mass)
+    on the rope and the payload (a point mass) on massless rigging below it. Inertias are
+    about the slew axis.
 
     Attributes
     ----------
@@ -213,11 +219,12 @@ class SlewModel:
     pose : BoomPose
         The boom's length, radius and elevation.
     load : float
-        kg.
+        kg, the hook block included.
     rope_length : float
-        m.
+        m, boom tip to the load (with rigging: to the hook block).
     omega_n : float
-        Swing natural frequency sqrt(g / l), rad/s.
+        Swing natural frequency sqrt(g / l), rad/s; with rigging, the double pendulum's
+        first mode.
     slew_inertia : float
         Slewing body without the load, kg m^2.
     equivalent_inertia : float
@@ -230,7 +237,14 @@ class SlewModel:
     settle_time : float
         Time simulated after the slew stops, s.
     wind_force : float
-        Steady wind force on the load, N, radially outward (0: no wind).
+        Steady wind force on the payload, N, radially outward (0: no wind).
+    rigging_length : float or None
+        Hook block to payload centre of mass, m (None: one pendulum).
+    hook_mass : float
+        The hook block at the end of the rope, kg, with rigging (0 without: then the hook
+        block is part of the one pendulum's load).
+    omega_2 : float or None
+        The double pendulum's second swing mode, rad/s (None: one pendulum).
     """
 
     crane: Crane
@@ -244,6 +258,21 @@ class SlewModel:
     dt: float
     settle_time: float
     wind_force: float = 0.0
+    rigging_length: float | None = None
+    hook_mass: float = 0.0
+    omega_2: float | None = None
+
+    @property
+    def payload(self) -> float:
+        """The mass at the lowest point, kg: the load less the hook block with rigging, else
+        the whole load."""
+        return self.load - self.hook_mass
+
+    @property
+    def payload_wind_deflection(self) -> float:
+        """Inclination (rad) of the rigging (hook to payload) at rest in the wind, outward:
+        ``atan(F / (m_p g))``; without rigging, :attr:`wind_deflection`."""
+        return math.atan2(self.wind_force, self.payload * self.crane.gravity)
 
     @property
     def ramp(self) -> float:
@@ -254,7 +283,7 @@ class SlewModel:
     @property
     def wind_deflection(self) -> float:
         """Rope inclination (rad) of the load at rest in the wind: ``atan(F / (m g))``,
-        outward."""
+        outward (with rigging the rope carries hook block and payload, m their sum)."""
         return math.atan2(self.wind_force, self.load * self.crane.gravity)
 
     def static_cog(self, alpha: np.ndarray) -> np.ndarray:
@@ -284,8 +313,9 @@ def slew_model(crane: Crane, case: SlewCase) -> SlewModel:
     Raises
     ------
     InputError
-        For an impossible case: radius out of reach, a load below the hook block or
-        above twice the static tipping load, a load resting on the ground, a speed
+        For an impossible case: radius out of reach, a load below the hook block (with
+        rigging: not above it) or above twice the static tipping load, a load resting on
+        the ground, a speed
         that is not positive, no slew, a time step that does not resolve the model's
         time scales (:mod:`crane_advisor.numerics`), or a run too long to finish.
     """
@@ -293,10 +323,17 @@ def slew_model(crane: Crane, case: SlewCase) -> SlewModel:
     load = case.load_kg
     if not (math.isfinite(load) and load > 0):
         raise InputError(f"load: must be a positive mass in kg, got {load!r}")
+    rigging = crane.rigging_length
     if load < crane.hook_mass:
         raise InputError(
             f"load: {load:g} kg is less than the hook block ({crane.hook_mass:g} kg), which counts as load"
         )
+    if rigging is not None and not load > crane.hook_mass:
+        raise InputError(
+            f"load: {load:g} kg leaves no payload below the hook block ({crane.hook_mass:g} kg) on its"
+            f" {rigging:g} m rigging"
+        )
+    hook = 0.0 if rigging is None else crane.hook_mass
     tipping = governing_tipping_load(crane, pose)
     if not tipping.backward_unstable and math.isfinite(tipping.load_kg) and load > 2 * tipping.load_kg:
         raise InputError(
@@ -305,17 +342,19 @@ def slew_model(crane: Crane, case: SlewCase) -> SlewModel:
         )
     rope = crane.rope_length
     if not clears_ground(crane, pose):
+        hanging = f"rope {rope:g} m" if rigging is None else f"rope {rope:g} m + rigging {rigging:g} m"
         raise InputError(
-            f"rope {rope:g} m is longer than the boom-tip height {pose.tip_z:.3g} m allows at"
+            f"{hanging} is longer than the boom-tip height {pose.tip_z:.3g} m allows at"
             f" radius {case.radius_m:g} m on the {case.boom_length_m:g} m boom: the load would rest on the ground"
         )
     if not (math.isfinite(case.speed_deg_s) and case.speed_deg_s > 0):
         raise InputError(f"speed: must be a positive slew speed in deg/s, got {case.speed_deg_s!r}")
     if case.end_deg == case.start_deg:
         raise InputError("slew: --from and --to must differ")
-    if not (math.isfinite(case.wind_force_n) and 0 <= case.wind_force_n <= load * crane.gravity):
+    weight = (load - hook) * crane.gravity
+    if not (math.isfinite(case.wind_force_n) and 0 <= case.wind_force_n <= weight):
         raise InputError(
-            f"wind: the force on the load must lie in [0, its weight {load * crane.gravity:.4g} N], got"
+            f"wind: the force on the {'payload' if hook else 'load'} must lie in [0, its weight {weight:.4g} N], got"
             f" {case.wind_force_n!r} N"
         )
     for name, value in (("start", case.start_deg), ("end", case.end_deg)):
@@ -323,12 +362,17 @@ def slew_model(crane: Crane, case: SlewCase) -> SlewModel:
             raise InputError(f"slew: the {name} angle must be a finite angle within +-3600 deg, got {value!r}")
     j_rigid = crane.slewing_inertia(pose)
     j_eq = j_rigid + load * case.radius_m**2
-    omega_n = natural_frequency(rope, crane.gravity)
     eta = crane.drive.max_torque_n_m / j_eq
     if crane.drive.max_acceleration_deg_s2 is not None:
         eta = min(eta, math.radians(crane.drive.max_acceleration_deg_s2))
     rise = math.radians(crane.drive.max_speed_deg_s) / eta
-    scales = TimeScales.of(rope, crane.gravity, drive_rise_s=rise, rocking_s=crane.rocking_time_s)
+    omega_2 = None
+    if rigging is None:
+        omega_n = natural_frequency(rope, crane.gravity)
+        scales = TimeScales.of(rope, crane.gravity, drive_rise_s=rise, rocking_s=crane.rocking_time_s)
+    else:
+        omega_n, omega_2 = double_pendulum_frequencies(rope, rigging, hook, load - hook, crane.gravity)
+        scales = TimeScales(2 * math.pi / omega_n, rise, crane.rocking_time_s, 2 * math.pi / omega_2)
     dt = check_time_step(case.time_step_s or crane.simulation.time_step, scales)
     settle = (case.settle_periods or crane.simulation.settle_periods) * 2 * math.pi / omega_n
     check_steps(_least_duration(case) + settle, dt, "slew")
@@ -344,6 +388,9 @@ def slew_model(crane: Crane, case: SlewCase) -> SlewModel:
         dt=dt,
         settle_time=settle,
         wind_force=case.wind_force_n,
+        rigging_length=rigging,
+        hook_mass=hook,
+        omega_2=omega_2,
     )
 
 
@@ -360,7 +407,10 @@ def build_command(case: SlewCase, model: SlewModel) -> SlewCommand:
     """The slew-rate reference of ``case`` on the dt grid of ``model``: unshaped step, shaped
     rest-to-rest (its eta from ``model``), or the case's profile. A drive with a ramp
     (``slew.acceleration``) follows it at most that fast: the engines limit each step's
-    target rate to the current rate +- ramp x dt (:attr:`SlewModel.ramp`)."""
+    target rate to the current rate +- ramp x dt (:attr:`SlewModel.ramp`). Every shaper is
+    designed on ``model.omega_n`` (with rigging, the double pendulum's first mode); the
+    two-mode shaper's ``second_mode_ratio`` is the model's omega_2 / omega_n when it has
+    rigging (replacing a given one)."""
     angle = math.radians(case.end_deg - case.start_deg)
     direction = math.copysign(1.0, angle)
     speed = math.radians(case.speed_deg_s)
@@ -373,7 +423,14 @@ def build_command(case: SlewCase, model: SlewModel) -> SlewCommand:
     if kind is CommandKind.UNSHAPED:
         command = unshaped_command(abs(angle), speed, model.dt)
     else:
-        shaper = design(case.shaper, model.omega_n, **dict(case.shaper_params))
+        params = dict(case.shaper_params)
+        if ShaperType(case.shaper) is ShaperType.TWO_MODE:
+            if model.omega_2 is not None:
+                params["second_mode_ratio"] = model.omega_2 / model.omega_n
+            elif "second_mode_ratio" not in params:
+                raise InputError("shaper two-mode: this crane's load is one pendulum; give the hook block's"
+                                 " rigging (hoist.rigging_length, or simulate --rigging) for its second mode")
+        shaper = design(case.shaper, model.omega_n, **params)
         command = shaped_command(shaper, model.eta, abs(angle), speed, model.dt)
     joystick = None if command.joystick is None else direction * command.joystick
     return replace(command, rate=direction * command.rate, target_angle=direction * command.target_angle,
@@ -382,7 +439,12 @@ def build_command(case: SlewCase, model: SlewModel) -> SlewCommand:
 
 @dataclass
 class Trace:
-    """Time histories of one simulation, one row per recorded step (SI, angles rad)."""
+    """Time histories of one simulation, one row per recorded step (SI, angles rad).
+
+    With rigging (a double pendulum) the swing angles are the rope's (tip to hook) and
+    ``payload_swing`` is the rigging's (hook to payload) inclination from vertical; None
+    for one pendulum, whose payload swing is ``swing``.
+    """
 
     time: np.ndarray
     slew_angle: np.ndarray  # rad, absolute slew angle
@@ -396,16 +458,30 @@ class Trace:
     drive_torque: np.ndarray  # N m
     vertical_force: np.ndarray  # N, total ground reaction
     cop: np.ndarray  # (n, 2) m, centre of pressure
+    payload_swing: np.ndarray | None = None  # rad, the rigging's inclination from vertical (None: one pendulum)
 
     CSV_COLUMNS = (
         "time_s", "slew_angle_deg", "slew_rate_deg_s", "swing_tangential_deg", "swing_radial_deg",
         "swing_deg", "carrier_tilt_deg", "stability_margin", "margin_m", "drive_torque_n_m",
         "ground_reaction_n", "cop_x_m", "cop_y_m",
     )
+    #: The column a trace with rigging adds after :attr:`CSV_COLUMNS`.
+    PAYLOAD_COLUMN = "payload_swing_deg"
+
+    @property
+    def csv_columns(self) -> tuple[str, ...]:
+        """The CSV columns of this trace: :attr:`CSV_COLUMNS`, and the payload swing with rigging."""
+        return self.CSV_COLUMNS if self.payload_swing is None else (*self.CSV_COLUMNS, self.PAYLOAD_COLUMN)
+
+    @property
+    def payload_swing_or_rope(self) -> np.ndarray:
+        """The payload's swing, rad: the rigging's inclination, or the rope's for one pendulum."""
+        return self.swing if self.payload_swing is None else self.payload_swing
 
     def columns(self) -> dict[str, np.ndarray]:
         """The histories by CSV column name, in the units the names say."""
         deg = np.degrees
+        payload = {} if self.payload_swing is None else {self.PAYLOAD_COLUMN: deg(self.payload_swing)}
         return {
             "time_s": self.time,
             "slew_angle_deg": deg(self.slew_angle),
@@ -420,30 +496,38 @@ class Trace:
             "ground_reaction_n": self.vertical_force,
             "cop_x_m": self.cop[:, 0],
             "cop_y_m": self.cop[:, 1],
+            **payload,
         }
 
     def to_csv(self) -> str:
         """The histories as CSV text with a header."""
-        return "\n".join([",".join(self.CSV_COLUMNS), *self.csv_rows()]) + "\n"
+        return "\n".join([",".join(self.csv_columns), *self.csv_rows()]) + "\n"
 
     def csv_rows(self) -> list[str]:
         """The histories as CSV lines (no header), 9 significant digits."""
         cols = self.columns()
-        rows = np.column_stack([cols[name] for name in self.CSV_COLUMNS])
+        rows = np.column_stack([cols[name] for name in self.csv_columns])
         return [",".join(f"{v:.9g}" for v in row) for row in rows]
 
 
 @dataclass
 class SlewResult:
-    """Metrics of one simulated slew (angles deg, times s, forces N)."""
+    """Metrics of one simulated slew (angles deg, times s, forces N).
+
+    The swing fields are the rope's (boom tip to the load, or with rigging to the hook
+    block); the payload swing fields are the rigging's inclination (hook to payload) from
+    vertical, equal to the swing fields for one pendulum.
+    """
 
     tipped: bool
     tip_time_s: float | None
     peak_swing_deg: float
     peak_swing_tangential_deg: float
     peak_swing_radial_deg: float
+    peak_payload_swing_deg: float
     completion_time_s: float | None
     residual_swing_deg: float | None
+    residual_payload_swing_deg: float | None
     min_stability_margin: float
     min_margin_m: float
     min_margin_time_s: float
@@ -462,7 +546,9 @@ class SlewResult:
     case: dict
     engine: str
     rope_length_m: float
-    omega_n_rad_s: float
+    rigging_length_m: float | None  # hook to payload (None: one pendulum)
+    omega_n_rad_s: float  # with rigging: the first swing mode
+    omega_2_rad_s: float | None  # the second swing mode (None: one pendulum)
     eta_rad_s2: float
     time_step_s: float  # the physics step the result was computed with
     trace: Trace | None = field(default=None, repr=False)
@@ -479,13 +565,16 @@ class SlewResult:
 
 
 def traces_csv(results: list[SlewResult]) -> str:
-    """One CSV for one or more ``results`` (with traces): a ``command`` column, then the
-    trace columns."""
-    lines = ["command," + ",".join(Trace.CSV_COLUMNS)]
+    """One CSV for one or more ``results`` (with traces) of one crane: a ``command`` column,
+    then the trace columns (:attr:`Trace.csv_columns`)."""
+    traces = []
     for result in results:
         if result.trace is None:
             raise InputError("trace: the simulation was run without keeping its trace")
-        lines += [f"{result.case['command']},{line}" for line in result.trace.csv_rows()]
+        traces.append(result.trace)
+    lines = ["command," + ",".join(traces[0].csv_columns if traces else Trace.CSV_COLUMNS)]
+    for result, trace in zip(results, traces, strict=True):
+        lines += [f"{result.case['command']},{line}" for line in trace.csv_rows()]
     return "\n".join(lines) + "\n"
 
 
@@ -526,10 +615,13 @@ def summarize(trace: Trace, command: SlewCommand, model: SlewModel, case: SlewCa
             completion = float(t[last + 1])
         elif last + 1 < len(t):
             completion = float(max(t[last + 1], end_of_command))
-    residual = None
+    payload = trace.payload_swing_or_rope
+    residual = residual_payload = None
     if completion is not None:
         after = t >= completion
-        residual = float(np.degrees(trace.swing[after].max())) if after.any() else None
+        if after.any():
+            residual = float(np.degrees(trace.swing[after].max()))
+            residual_payload = float(np.degrees(payload[after].max()))
     final = float(np.degrees(trace.slew_angle[-1]))
     target = case.start_deg + math.degrees(command.target_angle)
     k = int(np.argmin(trace.stability_margin))
@@ -547,8 +639,10 @@ def summarize(trace: Trace, command: SlewCommand, model: SlewModel, case: SlewCa
         peak_swing_deg=float(np.degrees(trace.swing.max())),
         peak_swing_tangential_deg=float(np.degrees(np.abs(trace.swing_tangential).max())),
         peak_swing_radial_deg=float(np.degrees(np.abs(trace.swing_radial).max())),
+        peak_payload_swing_deg=float(np.degrees(payload.max())),
         completion_time_s=completion,
         residual_swing_deg=residual,
+        residual_payload_swing_deg=residual_payload,
         min_stability_margin=float(trace.stability_margin[k]),
         min_margin_m=float(trace.margin_m[k]),
         min_margin_time_s=float(t[k]),
@@ -567,7 +661,9 @@ def summarize(trace: Trace, command: SlewCommand, model: SlewModel, case: SlewCa
         case=case.key(),
         engine=engine,
         rope_length_m=model.rope_length,
+        rigging_length_m=model.rigging_length,
         omega_n_rad_s=model.omega_n,
+        omega_2_rad_s=model.omega_2,
         eta_rad_s2=model.eta,
         time_step_s=model.dt,
         trace=trace if keep_trace else None,
@@ -594,7 +690,9 @@ def _reached(trace: Trace, start_deg: float, target_deg: float) -> bool:
 def _require_finite(trace: Trace) -> None:
     """SimulationError naming the first quantity of ``trace`` that is NaN or infinite."""
     for name in ("slew_angle", "slew_rate", "swing", "carrier_tilt", "margin_m", "stability_margin",
-                 "drive_torque", "vertical_force", "cop"):
+                 "drive_torque", "vertical_force", "cop", "payload_swing"):
+        if getattr(trace, name) is None:
+            continue
         values = np.asarray(getattr(trace, name))
         bad = ~np.isfinite(values)
         if bad.any():
@@ -607,7 +705,7 @@ def _require_finite(trace: Trace) -> None:
 
 def swing_components(rope: np.ndarray, alpha: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Tangential, radial and total swing angles (rad) of rope vectors ``rope``
-    (tip -> load, shape (n, 3), m) for a boom at slew angle ``alpha`` (rad)."""
+    (tip -> load, or hook -> payload, shape (n, 3), m) for a boom at slew angle ``alpha`` (rad)."""
     c, s = np.cos(alpha), np.sin(alpha)
     radial = rope[:, 0] * c + rope[:, 1] * s
     tangential = -rope[:, 0] * s + rope[:, 1] * c

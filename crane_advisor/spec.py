@@ -226,8 +226,25 @@ class Boom(Section):
 
 
 class Hoist(Section):
-    rope_length: Length = Field(description="m, boom-tip sheave to payload centre of mass")
+    rope_length: Length = Field(
+        description="m, boom-tip sheave to payload centre of mass (with rigging_length: to the hook block)"
+    )
     hook_mass: MassOrZero = Field(default=0.0, description="kg, hook block and rigging; counts as load")
+    rigging_length: Length | None = Field(
+        default=None,
+        description="m, hook block to payload centre of mass: the load swings as a double pendulum, the hook"
+        " block (hook_mass, positive) at the end of the rope and the payload this far below it (None: one"
+        " pendulum, the hook block part of the load)",
+    )
+
+    @model_validator(mode="after")
+    def _double(self) -> "Hoist":
+        if self.rigging_length is not None and not self.hook_mass > 0:
+            raise ValueError(
+                "hook_mass: a rigging_length makes the hook block a mass of its own on the rope; give its mass"
+                f" (positive), got {self.hook_mass:g} kg"
+            )
+        return self
 
 
 class Slew(Section):
@@ -388,8 +405,8 @@ def spec_digest(spec: CraneSpec) -> str:
     """SHA-256 of the validated spec's canonical JSON: equal for equal cranes.
 
     The optional rigging fields (counterweight, configurations, boom strength, stability
-    rule, chart wind speed, slew acceleration) enter only when given, so a spec without
-    them keeps the digest it always had.
+    rule, chart wind speed, slew acceleration, hoist rigging length) enter only when given,
+    so a spec without them keeps the digest it always had.
 
     Parameters
     ----------
@@ -410,6 +427,8 @@ def spec_digest(spec: CraneSpec) -> str:
         exclude["boom"] = {"strength"}
     if spec.slew.acceleration is None:
         exclude["slew"] = {"acceleration"}
+    if spec.hoist.rigging_length is None:
+        exclude["hoist"] = {"rigging_length"}
     limits = set()
     if spec.limits.stability_rule is DEFAULT_RULE:
         limits.add("stability_rule")

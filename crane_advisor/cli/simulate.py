@@ -36,7 +36,7 @@ def simulate(
     spec_file: SpecArg,
     radius: Annotated[str, typer.Option("--radius", help="Working radius, slew axis to hoist line (m, or with a unit).", metavar="R")],
     boom_length: Annotated[str | None, typer.Option("--boom-length", help="Boom length (m or unit; default: the longest that reaches the radius).", metavar="L")] = None,
-    load: Annotated[str | None, typer.Option("--load", help="Hanging load incl. hook block (kg, or with a unit such as '1100 lb'; default: the chart's rated load).", metavar="M")] = None,
+    load: Annotated[str | None, typer.Option("--load", help="Hanging load incl. hook block (kg, or with a unit such as '1100 lb'; default: the chart's rated load). With rigging (--rigging or the spec's hoist.rigging_length): the payload below the hook block.", metavar="M")] = None,
     speed: Annotated[str | None, typer.Option("--speed", help="Commanded peak slew speed (deg/s, or '1.1 rpm'; default: the spec's max).", metavar="V")] = None,
     speed_fraction: Annotated[float | None, typer.Option("--speed-fraction", help="Peak slew speed as a fraction of the spec's max.", metavar="F")] = None,
     command: Annotated[CommandKind, typer.Option("--command", help="unshaped (velocity step), shaped (input-shaped rest-to-rest) or profile (--profile CSV).")] = CommandKind.UNSHAPED,
@@ -53,6 +53,8 @@ def simulate(
     plot: Annotated[Path | None, typer.Option("--plot", help="Plot slew rate, swing and margin against time (.png, .pdf or .svg).", metavar="PATH")] = None,
     gui: Annotated[bool, typer.Option("--gui", help="Show the PyBullet GUI (needs a display).")] = False,
     config: ConfigOpt = None,
+    rigging: Annotated[str | None, typer.Option("--rigging", help="Hook block to payload centre of mass (m, or with a unit; overrides hoist.rigging_length): the hook block hangs on the rope and the payload this far below it, a double pendulum.", metavar="L")] = None,
+    hook_mass: Annotated[str | None, typer.Option("--hook-mass", help="Hook block mass (kg, or with a unit; overrides hoist.hook_mass).", metavar="M")] = None,
 ) -> None:
     """Simulate a 90 deg slew (by default 90 -> 180 deg, boom ending over the rear) and
     report whether the crane tips, the payload swing and the stability margin.
@@ -60,11 +62,17 @@ def simulate(
     Tip-over: one side of the carrier lifted (the ground reaction's centre of pressure
     on a tipping line) and the carrier tilted past the tip-over threshold; the
     simulation stops there (what follows a tip-over is not a slew any more).
+
+    With rigging (``--rigging`` or the spec's ``hoist.rigging_length``) the hook block
+    (``--hook-mass`` or ``hoist.hook_mass``) hangs at the end of the rope and the payload
+    the rigging length below it: ``--load`` is then the payload alone, and the slew is
+    simulated with payload + hook block as the hanging load (the chart's rated load, the
+    default, is that sum). The payload swing is the rigging's inclination from vertical.
     """
     from rich.table import Table
 
     from ..engines import simulate as run
-    from ..errors import InputError
+    from ..errors import InputError, SpecError
     from ..files import check_output, output_errors, write_atomic
     from ..profiles import read_slew_profile
     from ..shapers import ShaperType, shaper_params
@@ -79,13 +87,22 @@ def simulate(
         raise InputError(f"--dt: must be a positive time step, got {dt!r}")
     start_deg, end_deg = quantity(start, "deg", "--from"), quantity(end, "deg", "--to")
     crane = load_crane(spec_file, config)
+    if rigging is not None or hook_mass is not None:
+        try:
+            crane = crane.with_hoist(rigging_length=optional_quantity(rigging, "m", "--rigging"),
+                                     hook_mass=optional_quantity(hook_mass, "kg", "--hook-mass"))
+        except SpecError as error:
+            raise InputError(f"--rigging/--hook-mass: {error}") from None
+    load_kg = optional_quantity(load, "kg", "--load")
+    if load_kg is not None and crane.rigging_length is not None:
+        load_kg += crane.hook_mass  # --load is the payload below the hook block
     if command is CommandKind.PROFILE and profile is None:
         raise InputError("--command profile: give the slew-rate profile with --profile FILE.csv")
     shaper_type = shaper or ShaperType.MUMZV
     case = resolve_case(
         crane, quantity(radius, "m", "--radius"),
         boom_length_m=optional_quantity(boom_length, "m", "--boom-length"),
-        load_kg=optional_quantity(load, "kg", "--load"),
+        load_kg=load_kg,
         speed_deg_s=optional_quantity(speed, "deg/s", "--speed"),
         speed_fraction=speed_fraction,
         command=command, shaper=shaper_type, shaper_params=tuple(shaper_params(shaper_type, dl=dl).items()),
@@ -115,30 +132,43 @@ def simulate(
         data = [r.to_dict() for r in results]
         print_json(data[0] if len(data) == 1 else {"runs": data})
         return
+    hanging = f"load {case.load_kg:.4g} kg (hook block included)"
+    if crane.rigging_length is not None:
+        hanging = (f"payload {case.load_kg - crane.hook_mass:.4g} kg on {crane.rigging_length:g} m of rigging below a"
+                   f" {crane.hook_mass:.4g} kg hook block")
     table = Table(title=f"{crane.name}: slew {start_deg:g} -> {end_deg:g} deg, R = {case.radius_m:g} m, boom"
-                  f" {case.boom_length_m:g} m, load {case.load_kg:.4g} kg (hook block included), engine {engine.value}")
+                  f" {case.boom_length_m:g} m, {hanging}, engine {engine.value}")
     table.add_column("")
     for r in results:
         table.add_column(f"{r.case['command']} {r.case['speed_deg_s']:.1f} deg/s", justify="right")
-    for key, label, fmt in _metrics(TIP_TILT_DEG):
+    for key, label, fmt in _metrics(TIP_TILT_DEG, crane.rigging_length is not None):
         table.add_row(label, *[fmt(getattr(r, key)) for r in results])
     console().print(table)
 
 
-def _metrics(tip_tilt_deg: float) -> list:
+def _metrics(tip_tilt_deg: float, double: bool) -> list:
+    """The table's rows (field, label, format); with ``double`` (rigging) the payload's swing too."""
     from ..formatting import fmt_fixed, fmt_number
 
     def force(newtons: float) -> str:
         return fmt_number(newtons, "N") if newtons < 1e4 else fmt_number(newtons / 1e3, "kN")
 
+    payload = [
+        ("peak_payload_swing_deg", "peak payload swing (rigging from vertical)", lambda v: f"{v:.2f} deg"),
+        ("residual_payload_swing_deg", "residual payload swing after stop",
+         lambda v: "-" if v is None else f"{v:.2f} deg"),
+    ] if double else []
+    rope = "; rope, tip to hook" if double else ""
     return [
         ("tipped", "tipped", lambda v: "YES" if v else "no"),
         ("tip_time_s", "tip time", lambda v: "-" if v is None else f"{v:.2f} s"),
-        ("peak_swing_deg", "peak swing (total)", lambda v: f"{v:.2f} deg"),
+        ("peak_swing_deg", f"peak swing (total{rope})", lambda v: f"{v:.2f} deg"),
         ("peak_swing_tangential_deg", "peak swing, tangential", lambda v: f"{v:.2f} deg"),
         ("peak_swing_radial_deg", "peak swing, radial", lambda v: f"{v:.2f} deg"),
         ("completion_time_s", "90 deg completion time", lambda v: "-" if v is None else f"{v:.2f} s"),
-        ("residual_swing_deg", "residual swing after stop", lambda v: "-" if v is None else f"{v:.2f} deg"),
+        ("residual_swing_deg", "residual swing after stop" + (" (rope)" if double else ""),
+         lambda v: "-" if v is None else f"{v:.2f} deg"),
+        *payload,
         ("min_stability_margin", "min stability margin (CoP / static)", fmt_fixed),
         ("min_margin_m", "  as distance to tipping line", lambda v: f"{1000 * v:.1f} mm"),
         ("min_margin_time_s", "  at time", lambda v: f"{v:.2f} s"),

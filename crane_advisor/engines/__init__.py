@@ -10,6 +10,11 @@ Three independent models of the same slew (see their modules):
   MuJoCo multibody on its outrigger pads, built separately (optional: ``pip install
   crane-advisor[mujoco]``; without it ``--engine mujoco`` is an InputError saying so).
 
+With a rigging length (``hoist.rigging_length``) every engine hangs the hook block and
+the payload as two point masses on two rigid massless links (the rope from the boom tip
+to the hook, the rigging from the hook to the payload), without damping: two ball joints
+in PyBullet and MuJoCo, a double spherical pendulum in the reduced-order engine.
+
 Engine modules are imported only when used, so the reduced-order engine and every
 light command run where pybullet cannot be imported, and everything but the MuJoCo
 engine runs without mujoco.

@@ -9,7 +9,10 @@ rope being the massless link between them.
 
 PyBullet defaults that would falsify the dynamics are switched off: body linear
 and angular damping (0.04 by default), joint damping, and the motors on the rope
-joint (a spherical joint holds its pose unless its motor force is zeroed). A steady
+joint (a spherical joint holds its pose unless its motor force is zeroed). With a
+rigging length (``hoist.rigging_length``) the load is two point-like spheres: the hook
+block on the spherical joint at the boom tip, and the payload on a second spherical joint
+at the hook, each link a massless rigid rope; both joints are freed the same way. A steady
 wind force on the payload is applied every step (``applyExternalForce`` at its centre of
 mass). The
 slew drive is PyBullet's VELOCITY_CONTROL with ``force = slew.max_torque``: a
@@ -120,21 +123,30 @@ class BulletWorld:
         carrier_com = crane.carrier_com.tolist()
         slew_mass, slew_com, slew_frame, slew_diag = slewing_body_inertia(model)
         load_r = PAYLOAD_RADIUS_FRACTION * model.rope_length
+        tip = [model.pose.tip_r, 0, model.pose.tip_z]
+        # slewing body, then the load (with rigging: the hook block, then the payload below it)
+        links: list[tuple[float, list[float], list[float], int]] = [
+            (slew_mass, [0, 0, 0], slew_com, pb.JOINT_REVOLUTE), (model.load, tip, [0, 0, -model.rope_length],
+                                                                  pb.JOINT_SPHERICAL)]
+        if model.rigging_length is not None:
+            links[1] = (model.hook_mass, tip, [0, 0, -model.rope_length], pb.JOINT_SPHERICAL)
+            links.append((model.payload, [0, 0, -model.rope_length], [0, 0, -model.rigging_length],
+                          pb.JOINT_SPHERICAL))
         body = pb.createMultiBody(
             baseMass=crane.carrier_mass,
             baseCollisionShapeIndex=pad_shape,
             basePosition=[0, 0, 0],
             baseInertialFramePosition=carrier_com,
-            linkMasses=[slew_mass, model.load],
-            linkCollisionShapeIndices=[-1, -1],
-            linkVisualShapeIndices=[-1, -1],
-            linkPositions=[[0, 0, 0], [model.pose.tip_r, 0, model.pose.tip_z]],
-            linkOrientations=[[0, 0, 0, 1]] * 2,
-            linkInertialFramePositions=[slew_com, [0, 0, -model.rope_length]],
-            linkInertialFrameOrientations=[slew_frame, [0, 0, 0, 1]],
-            linkParentIndices=[0, 1],
-            linkJointTypes=[pb.JOINT_REVOLUTE, pb.JOINT_SPHERICAL],
-            linkJointAxis=[[0, 0, 1], [0, 0, 1]],
+            linkMasses=[link[0] for link in links],
+            linkCollisionShapeIndices=[-1] * len(links),
+            linkVisualShapeIndices=[-1] * len(links),
+            linkPositions=[link[1] for link in links],
+            linkOrientations=[[0, 0, 0, 1]] * len(links),
+            linkInertialFramePositions=[link[2] for link in links],
+            linkInertialFrameOrientations=[slew_frame] + [[0, 0, 0, 1]] * (len(links) - 1),
+            linkParentIndices=list(range(len(links))),
+            linkJointTypes=[link[3] for link in links],
+            linkJointAxis=[[0, 0, 1]] * len(links),
             physicsClientId=c,
         )
         self.body = body
@@ -147,19 +159,26 @@ class BulletWorld:
             body, 0, localInertiaDiagonal=slew_diag, linearDamping=0.0, angularDamping=0.0,
             jointDamping=0.0, physicsClientId=c,
         )
-        payload_inertia = 0.4 * model.load * load_r**2
-        pb.changeDynamics(
-            body, 1, localInertiaDiagonal=[payload_inertia] * 3, linearDamping=0.0,
-            angularDamping=0.0, jointDamping=0.0, physicsClientId=c,
-        )
+        # the load at rest in the wind: the rope leans outward, a rotation about the boom frame's -y;
+        # with rigging the payload's link leans further, relative to the hook's
+        leans = [(links[1][0], load_r, model.wind_deflection)]
+        if model.rigging_length is not None:
+            leans.append((model.payload, PAYLOAD_RADIUS_FRACTION * model.rigging_length,
+                          model.payload_wind_deflection - model.wind_deflection))
         pb.resetJointState(body, 0, start_angle, 0.0, physicsClientId=c)
-        # the load at rest in the wind: the rope leans outward, a rotation about the boom frame's -y
-        half = -0.5 * model.wind_deflection
-        pb.resetJointStateMultiDof(body, 1, [0.0, math.sin(half), 0.0, math.cos(half)], physicsClientId=c)
-        pb.setJointMotorControlMultiDof(
-            body, 1, pb.POSITION_CONTROL, targetPosition=[0, 0, 0, 1], targetVelocity=[0, 0, 0],
-            positionGain=0, velocityGain=0, force=[0, 0, 0], physicsClientId=c,
-        )
+        for joint, (mass, size, lean) in enumerate(leans, start=1):
+            payload_inertia = 0.4 * mass * size**2
+            pb.changeDynamics(
+                body, joint, localInertiaDiagonal=[payload_inertia] * 3, linearDamping=0.0,
+                angularDamping=0.0, jointDamping=0.0, physicsClientId=c,
+            )
+            half = -0.5 * lean
+            pb.resetJointStateMultiDof(body, joint, [0.0, math.sin(half), 0.0, math.cos(half)], physicsClientId=c)
+            pb.setJointMotorControlMultiDof(
+                body, joint, pb.POSITION_CONTROL, targetPosition=[0, 0, 0, 1], targetVelocity=[0, 0, 0],
+                positionGain=0, velocityGain=0, force=[0, 0, 0], physicsClientId=c,
+            )
+        self.payload_link = len(links) - 1
         self.hold(0.0, crane.drive.max_torque_n_m)
         return body
 
@@ -174,9 +193,9 @@ class BulletWorld:
         radially outward along the boom (PyBullet clears external forces every step)."""
         c = self.client
         angle = pb.getJointState(self.body, 0, physicsClientId=c)[0]
-        centre = pb.getLinkState(self.body, 1, physicsClientId=c)[0]
-        pb.applyExternalForce(self.body, 1, [force * math.cos(angle), force * math.sin(angle), 0.0], centre,
-                              pb.WORLD_FRAME, physicsClientId=c)
+        centre = pb.getLinkState(self.body, self.payload_link, physicsClientId=c)[0]
+        pb.applyExternalForce(self.body, self.payload_link, [force * math.cos(angle), force * math.sin(angle), 0.0],
+                              centre, pb.WORLD_FRAME, physicsClientId=c)
 
     # -- stepping (shared by run() and any closed loop) -------------------------------
 
@@ -227,15 +246,18 @@ class BulletWorld:
         return fz, fx, fy
 
     def observe(self) -> tuple[float, float, float, tuple[float, float, float], tuple[float, float]]:
-        """Slew angle (rad), rate (rad/s), drive torque (N m), rope vector tip -> load (m)
-        and the carrier orientation's (qx, qy) quaternion parts."""
+        """Slew angle (rad), rate (rad/s), drive torque (N m), rope vector tip -> load (m;
+        with rigging, tip -> hook) and the carrier orientation's (qx, qy) quaternion parts."""
         c = self.client
         angle, speed, _, applied = pb.getJointState(self.body, 0, physicsClientId=c)
-        payload = pb.getLinkState(self.body, 1, physicsClientId=c)
         _, (qx, qy, _, _) = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
-        load_pos, tip_pos = payload[0], payload[4]
-        rope = (load_pos[0] - tip_pos[0], load_pos[1] - tip_pos[1], load_pos[2] - tip_pos[2])
-        return angle, speed, applied, rope, (qx, qy)
+        return angle, speed, applied, self.link_vector(1), (qx, qy)
+
+    def link_vector(self, link: int) -> tuple[float, float, float]:
+        """From the joint of ``link`` to its centre of mass, m: the rope (1) or the rigging (2)."""
+        state = pb.getLinkState(self.body, link, physicsClientId=self.client)
+        end, joint = state[0], state[4]
+        return end[0] - joint[0], end[1] - joint[1], end[2] - joint[2]
 
     # -- one slew ---------------------------------------------------------------------
 
@@ -248,7 +270,8 @@ class BulletWorld:
         n_total = n_command + int(math.ceil(model.settle_time / model.dt))
         rates = command.rate.tolist() + [0.0] * (n_total - n_command)
         every = record_interval(model)
-        rec = np.empty((n_total // every + 1, 12))
+        double = model.rigging_length is not None
+        rec = np.empty((n_total // every + 1, 15 if double else 12))
         tip_cos = math.cos(math.radians(TIP_TILT_DEG))
         tip_index = None
         n = 0
@@ -263,7 +286,8 @@ class BulletWorld:
             if (k + 1) % every and k + 1 < n_total:
                 continue
             angle, speed, applied, rope, (qx, qy) = self.observe()
-            rec[n] = (k + 1, angle, speed, applied, *rope, qx, qy, fz / steps, fx / steps, fy / steps)
+            row = (k + 1, angle, speed, applied, *rope, qx, qy, fz / steps, fx / steps, fy / steps)
+            rec[n] = (*row, *self.link_vector(2)) if double else row
             fz = fx = fy = 0.0
             steps = 0
             n += 1
@@ -279,9 +303,9 @@ class BulletWorld:
 def record_interval(model: SlewModel) -> int:
     """Steps between recorded samples, with or without a kept trace: at least
     SAMPLES_PER_PERIOD per swing period (peak swing and margin minima resolved to
-    1 - cos(pi / 64) = 0.12 %). The ground reaction of a sample is the mean over its
-    interval."""
-    period = 2 * math.pi / model.omega_n
+    1 - cos(pi / 64) = 0.12 %; with rigging, per period of the faster second mode). The
+    ground reaction of a sample is the mean over its interval."""
+    period = 2 * math.pi / (model.omega_n if model.omega_2 is None else model.omega_2)
     return max(1, int(period / (SAMPLES_PER_PERIOD * model.dt)))
 
 
@@ -300,11 +324,12 @@ def _trace(rec: np.ndarray, model: SlewModel) -> Trace:
     margin[airborne] = -1.0
     stability = margin / model.static_margin(alpha)
     stability[airborne] = -1.0
+    payload = swing_components(rec[:, 12:15], alpha)[2] if rec.shape[1] > 12 else None
     # anything else that is not finite stays so: summarize refuses it as a diverged simulation
     return Trace(
         time=time, slew_angle=alpha, slew_rate=rec[:, 2], swing_tangential=tangential, swing_radial=radial,
         swing=total, carrier_tilt=tilt, margin_m=margin, stability_margin=stability, drive_torque=rec[:, 3],
-        vertical_force=fz, cop=cop,
+        vertical_force=fz, cop=cop, payload_swing=payload,
     )
 
 

@@ -7,7 +7,10 @@ it stands on point contacts at the pad centres and can really lift off and tip; 
 slewing body (superstructure + boom at the case's elevation, the mass, CoM and inertia
 tensor of :func:`.bullet.slewing_body_inertia`) is a child body on a hinge about z; the
 load is a point-like body (a sphere's inertia, radius 1 % of the rope) on a ball joint
-at the boom tip, the rope being the massless rigid link between them. No joint, body or
+at the boom tip, the rope being the massless rigid link between them; with a rigging
+length (``hoist.rigging_length``) that body is the hook block, and the payload (its
+sphere's radius 1 % of the rigging) hangs from it on a second ball joint, the rigging
+the massless rigid link below the hook. No joint, body or
 actuator damping anywhere (MuJoCo has none by default and none is set); semi-implicit
 Euler at the spec's time step, as PyBullet.
 
@@ -55,8 +58,9 @@ of infinite gain, and J, the inertia the drive meets, is not a constant (the swi
 load, the carrier on its pads).
 
 A steady wind force on the payload (horizontal, radially outward along the boom's
-current slew angle) is set every step in ``xfrc_applied`` at the load's centre of mass;
-the load starts at rest leaning ``atan(F / (m g))`` outward. Before the slew the crane
+current slew angle) is set every step in ``xfrc_applied`` at the payload's centre of mass;
+the load starts at rest leaning ``atan(F / (m g))`` outward (with rigging: the rope so,
+with m hook block and payload, and the rigging ``atan(F / (m_p g))``). Before the slew the crane
 stands :data:`.bullet.SETTLE_S` on its pads with the drive holding. The trace is
 recorded as PyBullet's (:func:`.bullet.record_interval` steps per sample, the ground
 reaction, from the pad contacts' normal forces, averaged over each sample's steps) and
@@ -152,7 +156,7 @@ def crane_mjcf(model: SlewModel) -> str:
     Parameters
     ----------
     model : SlewModel
-        The case's rigid-body model (pose, load, rope, time step).
+        The case's rigid-body model (pose, load, rope and rigging, time step).
 
     Returns
     -------
@@ -164,7 +168,17 @@ def crane_mjcf(model: SlewModel) -> str:
     radius = crane.pad_radius
     slew_mass, slew_com, (qx, qy, qz, qw), slew_diag = slewing_body_inertia(model)
     load_r = PAYLOAD_RADIUS_FRACTION * model.rope_length
-    payload_inertia = 0.4 * model.load * load_r**2
+    hanging = model.load if model.rigging_length is None else model.hook_mass
+    payload_inertia = 0.4 * hanging * load_r**2
+    rigging = ""
+    if model.rigging_length is not None:
+        payload_r = PAYLOAD_RADIUS_FRACTION * model.rigging_length
+        rigging = f"""
+          <body name="payload" pos="0 0 {_f(-model.rope_length)}">
+            <joint name="rigging" type="ball" damping="0" armature="0"/>
+            <inertial pos="0 0 {_f(-model.rigging_length)}" mass="{_f(model.payload)}"
+                      diaginertia="{_v([0.4 * model.payload * payload_r**2] * 3)}"/>
+          </body>"""
     solref = f"{_f(CONTACT_TIME_STEPS * dt)} {_f(CONTACT_DAMPING_RATIO)}"
     solimp = f"{_f(CONTACT_IMPEDANCE)} {_f(CONTACT_IMPEDANCE)} 0.001 0.5 2"
     pads = "\n".join(
@@ -190,8 +204,8 @@ def crane_mjcf(model: SlewModel) -> str:
                   diaginertia="{_v(slew_diag)}"/>
         <body name="load" pos="{_f(model.pose.tip_r)} 0 {_f(model.pose.tip_z)}">
           <joint name="rope" type="ball" damping="0" armature="0"/>
-          <inertial pos="0 0 {_f(-model.rope_length)}" mass="{_f(model.load)}"
-                    diaginertia="{_v([payload_inertia] * 3)}"/>
+          <inertial pos="0 0 {_f(-model.rope_length)}" mass="{_f(hanging)}"
+                    diaginertia="{_v([payload_inertia] * 3)}"/>{rigging}
         </body>
       </body>
     </body>
@@ -242,6 +256,9 @@ class MujocoWorld:
         self.slew_q = int(m.jnt_qposadr[m.joint("slew").id])
         self.slew_v = int(m.jnt_dofadr[m.joint("slew").id])
         self.load_body = int(m.body("load").id)
+        # the body the wind acts on, and the rigging's joint (-1: no rigging)
+        self.rigging = int(m.joint("rigging").id) if model.rigging_length is not None else -1
+        self.payload_body = int(m.body("payload").id) if self.rigging >= 0 else self.load_body
         # the pads start pressed into the ground by about their penetration at rest (see
         # rest_penetration): starting on the surface, MuJoCo's contacts are not active in
         # the first step, and that one step of free fall would set the load swinging in a wind
@@ -251,6 +268,10 @@ class MujocoWorld:
         half = -0.5 * model.wind_deflection
         rope_q = int(m.jnt_qposadr[m.joint("rope").id])
         d.qpos[rope_q: rope_q + 4] = (math.cos(half), 0.0, math.sin(half), 0.0)
+        if self.rigging >= 0:  # the rigging leans further, relative to the rope
+            half = -0.5 * (model.payload_wind_deflection - model.wind_deflection)
+            rigging_q = int(m.jnt_qposadr[self.rigging])
+            d.qpos[rigging_q: rigging_q + 4] = (math.cos(half), 0.0, math.sin(half), 0.0)
         mj.mj_forward(m, d)
 
     def step(self, rate: float, torque_max: float, wind: float) -> float:
@@ -264,7 +285,7 @@ class MujocoWorld:
         torque_max : float
             Drive torque limit, N m.
         wind : float
-            Wind force on the load, N, radially outward.
+            Wind force on the payload, N, radially outward.
 
         Returns
         -------
@@ -274,8 +295,8 @@ class MujocoWorld:
         mj, m, d = self.mj, self.model, self.data
         if wind:
             angle = d.qpos[self.slew_q]
-            d.xfrc_applied[self.load_body, 0] = wind * math.cos(angle)
-            d.xfrc_applied[self.load_body, 1] = wind * math.sin(angle)
+            d.xfrc_applied[self.payload_body, 0] = wind * math.cos(angle)
+            d.xfrc_applied[self.payload_body, 1] = wind * math.sin(angle)
         mj.mj_step1(m, d)
         v = self.slew_v
         d.ctrl[0] = 0.0
@@ -342,7 +363,8 @@ class MujocoWorld:
         n_total = n_command + int(math.ceil(model.settle_time / model.dt))
         rates = command.rate.tolist() + [0.0] * (n_total - n_command)
         every = record_interval(model)
-        rec = np.empty((n_total // every + 1, 12))
+        payload = self.payload_body if self.rigging >= 0 else -1
+        rec = np.empty((n_total // every + 1, 12 if payload < 0 else 15))
         tip_cos = math.cos(math.radians(TIP_TILT_DEG))
         tip_index = None
         reaction = np.zeros(3)  # sums of fz, fz x, fz y over the sample interval
@@ -365,10 +387,11 @@ class MujocoWorld:
             load_pos, tip_pos = d.xipos[load], d.xpos[load]
             qx, qy = d.qpos[4], d.qpos[5]
             fz, fx, fy = reaction / steps
-            rec[n] = (
+            row = (
                 k + 1, d.qpos[sq], d.qvel[sv], applied, load_pos[0] - tip_pos[0], load_pos[1] - tip_pos[1],
                 load_pos[2] - tip_pos[2], qx, qy, fz, fx, fy,
             )
+            rec[n] = row if payload < 0 else (*row, *(d.xipos[payload] - d.xpos[payload]))
             reaction[:] = 0.0
             steps = 0
             n += 1

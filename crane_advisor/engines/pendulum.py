@@ -1,4 +1,5 @@
-"""Reduced-order engine: a nonlinear spherical pendulum on the moving boom tip.
+"""Reduced-order engine: a nonlinear spherical pendulum on the moving boom tip (with
+rigging, a double one: hook block and payload).
 
 The slewing body (superstructure + boom) turns on a torque-limited speed drive that
 sees the rope's reaction torque; the load hangs from the boom tip on a massless
@@ -19,6 +20,19 @@ Physics, per step dt:
   wind's acceleration (radially outward along the boom), RK4 with the tip q(t)
   following the step's constant alpha''; the constraint is re-projected after
   each step.
+* with rigging (``hoist.rigging_length``: hook block m_h on the rope r_1 = p_1 - q,
+  |r_1| = L, payload m_p on the rigging r_2 = p_2 - p_1, |r_2| = l; a Cartesian double
+  spherical pendulum): m_h p_1'' = m_h g - mu_1 r_1 + mu_2 r_2 and
+  m_p p_2'' = m_p (g + f) - mu_2 r_2, the wind on the payload. The multipliers
+  mu_i (tension / length, N/m) solve, at every RK4 stage, the 2 x 2 system of the two
+  constraints' accelerations r_i . r_i'' + |r_i'|^2 = 0:
+  [[L^2/m_h, -r_1.r_2/m_h], [-r_1.r_2/m_h, l^2 (1/m_h + 1/m_p)]] mu
+  = [r_1.(g - q'') + |r_1'|^2, r_2.f + |r_2'|^2]. After the step the hook is projected
+  back onto its rope, then the payload onto its rigging. The crane feels the rope's
+  tension mu_1 L at the tip: the drive's reaction torque and the ground reaction use it
+  (with L for the rope's pivoting line in the rocking), and the load counts at the tip for
+  the rocking. Its own integrator (:func:`_integrate_double`), so the one-pendulum path is
+  untouched.
 * stability (quasi-static, physics notes on the seed's eq. 1 generalised): the
   ground reaction balances gravity and d'Alembert forces of carrier, slewing body
   and the rope tension at the tip; its centre of pressure gives the margin. When
@@ -102,14 +116,25 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
     pose = model.pose
     # boom rod's product of inertia in the slewing frame (x along the boom, z up)
     product_xz = -pose.mass * pose.length**2 / 12.0 * math.cos(pose.elevation) * math.sin(pose.elevation)
-    out = np.empty((n_total, 13))
-    n, tip_index = _integrate(
-        rates, model.dt, math.radians(case.start_deg), pose.radius, pose.tip_z, model.rope_length,
-        model.load, crane.gravity, model.slew_inertia, crane.drive.max_torque_n_m, crane.polygon.normals,
-        crane.polygon.offsets, masses, points, crane.tipping_inertia(), product_xz, math.radians(TIP_TILT_DEG),
-        case.stop_on_tip, model.wind_force / model.load, model.ramp * model.dt,
-        pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, out,
-    )
+    if model.rigging_length is None:
+        out = np.empty((n_total, 13))
+        n, tip_index = _integrate(
+            rates, model.dt, math.radians(case.start_deg), pose.radius, pose.tip_z, model.rope_length,
+            model.load, crane.gravity, model.slew_inertia, crane.drive.max_torque_n_m, crane.polygon.normals,
+            crane.polygon.offsets, masses, points, crane.tipping_inertia(), product_xz, math.radians(TIP_TILT_DEG),
+            case.stop_on_tip, model.wind_force / model.load, model.ramp * model.dt,
+            pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, out,
+        )
+    else:
+        out = np.empty((n_total, 16))
+        n, tip_index = _integrate_double(
+            rates, model.dt, math.radians(case.start_deg), pose.radius, pose.tip_z, model.rope_length,
+            model.rigging_length, model.hook_mass, model.payload, crane.gravity, model.slew_inertia,
+            crane.drive.max_torque_n_m, crane.polygon.normals, crane.polygon.offsets, masses, points,
+            crane.tipping_inertia(), product_xz, math.radians(TIP_TILT_DEG), case.stop_on_tip,
+            model.wind_force / model.payload, model.ramp * model.dt, pose.mass * pose.length**2 / 12.0,
+            math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, out,
+        )
     trace = _trace(out[:n], model)
     return summarize(trace, command, model, case, "pendulum", tip_index if tip_index >= 0 else None, keep_trace)
 
@@ -134,7 +159,6 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
                tip_tilt: float, stop_on_tip: bool, wind: float, ramp_step: float, rod: float,
                cos_elevation: float, disc: float, out: np.ndarray) -> tuple[int, int]:
     n_total = rates.shape[0]
-    n_edges = offsets.shape[0]
     alpha = alpha0
     omega = 0.0
     # load at rest below the tip, deflected outward by the wind (atan(f / g))
@@ -159,78 +183,10 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
         qddy = -radius * omega * omega * sa + radius * acc * ca
         lam = load / rope * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
                              + wx * wx + wy * wy + wz * wz)
-        fz_total = 0.0
-        mx = 0.0
-        my = 0.0
-        lever = 0.0  # sum of vertical load x height: tilting by phi shortens arms by z phi
-        for i in range(masses.shape[0]):
-            m = masses[i]
-            if i == 0:
-                x, y, z = points[0, 0], points[0, 1], points[0, 2]
-                ax = ay = 0.0
-            else:
-                r_i, z = points[i, 0], points[i, 2]
-                x, y = r_i * ca, r_i * sa
-                ax = -r_i * omega * omega * ca - r_i * acc * sa
-                ay = -r_i * omega * omega * sa + r_i * acc * ca
-            Fx, Fy, Fz = -m * ax, -m * ay, -m * g
-            mx += y * Fz - z * Fy
-            my += z * Fx - x * Fz
-            fz_total += Fz
-            lever -= Fz * z
-        # rotating tilted boom: -dH/dt = -(I_xz w' e_r + I_xz w^2 e_t) about its CoM
-        mx -= product_xz * (acc * ca - omega * omega * sa)
-        my -= product_xz * (acc * sa + omega * omega * ca)
-        Fx, Fy, Fz = lam * rx / rope, lam * ry / rope, lam * rz / rope
-        mx += qy * Fz - height * Fy
-        my += height * Fx - qx * Fz
-        fz_total += Fz
-        # the rope: rocking moves the tip out by height x phi while the load, inertial across its
-        # rope on the rocking time scale, stays: the tension's line pivots about the load and
-        # crosses the ground height x (height / rope - 1) x phi further in (restoring when the
-        # tip is higher than the rope is long)
-        lever -= Fz * height * (1.0 - height / rope)
-        # reaction R = -F at the CoP (z = 0) balances the x, y moments
-        weight = -fz_total
-        copx = -my / fz_total
-        copy = mx / fz_total
-        worst = 1e300
-        worst_edge = 0
-        for e in range(n_edges):
-            d = offsets[e] - normals[e, 0] * copx - normals[e, 1] * copy
-            if d < worst:
-                worst = d
-                worst_edge = e
-
-        # rocking about a tipping line once the CoP would leave the polygon
-        if phi <= 0.0 and worst < 0.0:
-            edge = worst_edge
-        if edge >= 0:
-            d_e = offsets[edge] - normals[edge, 0] * copx - normals[edge, 1] * copy
-            # own inertias about the tipping line: the carrier's, the boom rod's (m L^2/12 about
-            # an axis at angle acos(d.t) to it) and the turntable disc's (I/2, horizontal axis)
-            along = cos_elevation * (normals[edge, 0] * sa - normals[edge, 1] * ca)
-            i_e = own_inertia[edge] + rod * (1.0 - along * along) + disc
-            # the load moves with the tip along its rope (nearly vertical): as the crane rocks the
-            # rope tension changes by m h phi'', so the load counts at the tip for the rocking
-            h_tip = offsets[edge] - normals[edge, 0] * qx - normals[edge, 1] * qy
-            i_e += load * h_tip * h_tip
-            for i in range(masses.shape[0]):
-                if i == 0:
-                    x, y, z = points[0, 0], points[0, 1], points[0, 2]
-                else:
-                    x, y, z = points[i, 0] * ca, points[i, 0] * sa, points[i, 2]
-                h = offsets[edge] - normals[edge, 0] * x - normals[edge, 1] * y
-                i_e += masses[i] * (h * h + z * z)
-            phi_dot += -(weight * d_e - lever * phi) / i_e * dt
-            phi = min(phi + phi_dot * dt, 0.5 * math.pi)  # lying on its side: model ends
-            if phi <= 0.0:
-                phi = 0.0
-                phi_dot = 0.0
-                edge = -1
-        margin = worst if worst > 0.0 else 0.0
-        if phi > 0.0:
-            margin = 0.0
+        phi, phi_dot, edge, margin, weight, copx, copy = _ground_and_rock(
+            omega, acc, ca, sa, qx, qy, lam * rx / rope, lam * ry / rope, lam * rz / rope, height, rope, load, g,
+            normals, offsets, masses, points, own_inertia, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot,
+            edge)
 
         out[n, 0] = (k + 1) * dt
         out[n, 1] = alpha
@@ -251,6 +207,258 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
             if stop_on_tip:
                 break
     return n, tip_index
+
+
+@numba.njit(cache=True, inline="always")
+def _ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, qy: float, tx: float, ty: float,
+                     tz: float, height: float, rope: float, load: float, g: float, normals: np.ndarray,
+                     offsets: np.ndarray, masses: np.ndarray, points: np.ndarray, own_inertia: np.ndarray,
+                     product_xz: float, rod: float, cos_elevation: float, disc: float, dt: float, phi: float,
+                     phi_dot: float, edge: int) -> tuple[float, float, int, float, float, float, float]:
+    """The quasi-static ground reaction of one step (module docstring) and the rocking it
+    drives: gravity and d'Alembert forces of the rigid parts, and the rope's force
+    ``(tx, ty, tz)`` (N) on the tip at ``(qx, qy, height)``, its line pivoting about the
+    load ``rope`` m below. Returns the new tilt, tilt rate and tipping line (-1: standing),
+    the margin (m), the ground reaction's total (N) and its centre of pressure (m)."""
+    n_edges = offsets.shape[0]
+    fz_total = 0.0
+    mx = 0.0
+    my = 0.0
+    lever = 0.0  # sum of vertical load x height: tilting by phi shortens arms by z phi
+    for i in range(masses.shape[0]):
+        m = masses[i]
+        if i == 0:
+            x, y, z = points[0, 0], points[0, 1], points[0, 2]
+            ax = ay = 0.0
+        else:
+            r_i, z = points[i, 0], points[i, 2]
+            x, y = r_i * ca, r_i * sa
+            ax = -r_i * omega * omega * ca - r_i * acc * sa
+            ay = -r_i * omega * omega * sa + r_i * acc * ca
+        Fx, Fy, Fz = -m * ax, -m * ay, -m * g
+        mx += y * Fz - z * Fy
+        my += z * Fx - x * Fz
+        fz_total += Fz
+        lever -= Fz * z
+    # rotating tilted boom: -dH/dt = -(I_xz w' e_r + I_xz w^2 e_t) about its CoM
+    mx -= product_xz * (acc * ca - omega * omega * sa)
+    my -= product_xz * (acc * sa + omega * omega * ca)
+    Fx, Fy, Fz = tx, ty, tz
+    mx += qy * Fz - height * Fy
+    my += height * Fx - qx * Fz
+    fz_total += Fz
+    # the rope: rocking moves the tip out by height x phi while the load, inertial across its
+    # rope on the rocking time scale, stays: the tension's line pivots about the load and
+    # crosses the ground height x (height / rope - 1) x phi further in (restoring when the
+    # tip is higher than the rope is long)
+    lever -= Fz * height * (1.0 - height / rope)
+    # reaction R = -F at the CoP (z = 0) balances the x, y moments
+    weight = -fz_total
+    copx = -my / fz_total
+    copy = mx / fz_total
+    worst = 1e300
+    worst_edge = 0
+    for e in range(n_edges):
+        d = offsets[e] - normals[e, 0] * copx - normals[e, 1] * copy
+        if d < worst:
+            worst = d
+            worst_edge = e
+
+    # rocking about a tipping line once the CoP would leave the polygon
+    if phi <= 0.0 and worst < 0.0:
+        edge = worst_edge
+    if edge >= 0:
+        d_e = offsets[edge] - normals[edge, 0] * copx - normals[edge, 1] * copy
+        # own inertias about the tipping line: the carrier's, the boom rod's (m L^2/12 about
+        # an axis at angle acos(d.t) to it) and the turntable disc's (I/2, horizontal axis)
+        along = cos_elevation * (normals[edge, 0] * sa - normals[edge, 1] * ca)
+        i_e = own_inertia[edge] + rod * (1.0 - along * along) + disc
+        # the load moves with the tip along its rope (nearly vertical): as the crane rocks the
+        # rope tension changes by m h phi'', so the load counts at the tip for the rocking
+        h_tip = offsets[edge] - normals[edge, 0] * qx - normals[edge, 1] * qy
+        i_e += load * h_tip * h_tip
+        for i in range(masses.shape[0]):
+            if i == 0:
+                x, y, z = points[0, 0], points[0, 1], points[0, 2]
+            else:
+                x, y, z = points[i, 0] * ca, points[i, 0] * sa, points[i, 2]
+            h = offsets[edge] - normals[edge, 0] * x - normals[edge, 1] * y
+            i_e += masses[i] * (h * h + z * z)
+        phi_dot += -(weight * d_e - lever * phi) / i_e * dt
+        phi = min(phi + phi_dot * dt, 0.5 * math.pi)  # lying on its side: model ends
+        if phi <= 0.0:
+            phi = 0.0
+            phi_dot = 0.0
+            edge = -1
+    margin = worst if worst > 0.0 else 0.0
+    if phi > 0.0:
+        margin = 0.0
+    return phi, phi_dot, edge, margin, weight, copx, copy
+
+
+@numba.njit(cache=True)
+def _integrate_double(rates: np.ndarray, dt: float, alpha0: float, radius: float, height: float, rope: float,
+                      rigging: float, hook: float, payload: float, g: float, inertia: float, tau_max: float,
+                      normals: np.ndarray, offsets: np.ndarray, masses: np.ndarray, points: np.ndarray,
+                      own_inertia: np.ndarray, product_xz: float, tip_tilt: float, stop_on_tip: bool, wind: float,
+                      ramp_step: float, rod: float, cos_elevation: float, disc: float,
+                      out: np.ndarray) -> tuple[int, int]:
+    """:func:`_integrate` for a hook block on the rope with the payload on its rigging
+    (module docstring): the same drive, ground reaction and rocking, fed by the rope's
+    tension; ``wind`` is the payload's wind acceleration, m/s^2. ``out`` rows are
+    :func:`_integrate`'s, with the rigging vector (hook -> payload, m) in columns 13-15."""
+    n_total = rates.shape[0]
+    load = hook + payload
+    alpha = alpha0
+    omega = 0.0
+    # at rest in the wind: the rope leans atan(F / ((m_h + m_p) g)), the rigging atan(F / (m_p g))
+    upper = math.atan2(wind * payload, load * g)
+    lower = math.atan2(wind, g)
+    y = np.zeros(12)  # hook position and velocity, payload position and velocity
+    reach = radius + rope * math.sin(upper)
+    y[0], y[1], y[2] = reach * math.cos(alpha), reach * math.sin(alpha), height - rope * math.cos(upper)
+    reach += rigging * math.sin(lower)
+    y[6], y[7], y[8] = reach * math.cos(alpha), reach * math.sin(alpha), y[2] - rigging * math.cos(lower)
+    phi = 0.0
+    phi_dot = 0.0
+    edge = -1
+    tip_index = -1
+    n = 0
+    for k in range(n_total):
+        alpha, omega, tau, acc = _advance_double(y, alpha, omega, rates[k], dt, radius, height, rope, rigging,
+                                                 hook, payload, g, inertia, tau_max, wind, ramp_step)
+        ca, sa = math.cos(alpha), math.sin(alpha)
+        qx, qy = radius * ca, radius * sa
+        qddx = -radius * omega * omega * ca - radius * acc * sa
+        qddy = -radius * omega * omega * sa + radius * acc * ca
+        r1x, r1y, r1z = y[0] - qx, y[1] - qy, y[2] - height
+        mu1, _ = _tensions(y, alpha, omega, qddx, qddy, radius, height, rope, rigging, hook, payload, g, wind)
+        phi, phi_dot, edge, margin, weight, copx, copy = _ground_and_rock(
+            omega, acc, ca, sa, qx, qy, mu1 * r1x, mu1 * r1y, mu1 * r1z, height, rope, load, g, normals, offsets,
+            masses, points, own_inertia, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge)
+
+        out[n, 0] = (k + 1) * dt
+        out[n, 1] = alpha
+        out[n, 2] = omega
+        out[n, 3] = r1x
+        out[n, 4] = r1y
+        out[n, 5] = r1z
+        out[n, 6] = phi
+        out[n, 7] = margin
+        out[n, 8] = tau
+        out[n, 9] = weight
+        out[n, 10] = copx
+        out[n, 11] = copy
+        out[n, 12] = mu1 * rope
+        out[n, 13] = y[6] - y[0]
+        out[n, 14] = y[7] - y[1]
+        out[n, 15] = y[8] - y[2]
+        n += 1
+        if tip_index < 0 and phi > tip_tilt:
+            tip_index = n - 1
+            if stop_on_tip:
+                break
+    return n, tip_index
+
+
+@numba.njit(cache=True, inline="always")
+def _tensions(y: np.ndarray, alpha: float, omega: float, qddx: float, qddy: float, radius: float, height: float,
+              rope: float, rigging: float, hook: float, payload: float, g: float,
+              wind: float) -> tuple[float, float]:
+    """The rope's and the rigging's tension per unit length, N/m (mu_1, mu_2: the force
+    on the hook is -mu_1 r_1 + mu_2 r_2, on the payload -mu_2 r_2), for the state ``y``
+    with the tip at slew angle ``alpha``, rate ``omega`` and acceleration ``(qddx, qddy)``:
+    the 2 x 2 system of the two constraints' accelerations, r_1.r_1'' + |r_1'|^2 = 0 and
+    r_2.r_2'' + |r_2'|^2 = 0 (r_1 tip -> hook, r_2 hook -> payload)."""
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    r1x, r1y, r1z = y[0] - radius * ca, y[1] - radius * sa, y[2] - height
+    w1x, w1y, w1z = y[3] + radius * omega * sa, y[4] - radius * omega * ca, y[5]
+    r2x, r2y, r2z = y[6] - y[0], y[7] - y[1], y[8] - y[2]
+    w2x, w2y, w2z = y[9] - y[3], y[10] - y[4], y[11] - y[5]
+    # mu_1 L^2 / m_h - mu_2 (r_1.r_2) / m_h = r_1.(g - q'') + |r_1'|^2
+    # -mu_1 (r_1.r_2) / m_h + mu_2 l^2 (1/m_h + 1/m_p) = r_2.f + |r_2'|^2
+    b1 = -r1x * qddx - r1y * qddy - r1z * g + w1x * w1x + w1y * w1y + w1z * w1z
+    b2 = wind * (r2x * ca + r2y * sa) + w2x * w2x + w2y * w2y + w2z * w2z
+    a11 = rope * rope / hook
+    a12 = -(r1x * r2x + r1y * r2y + r1z * r2z) / hook
+    a22 = rigging * rigging * (1.0 / hook + 1.0 / payload)
+    det = a11 * a22 - a12 * a12
+    return (a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det
+
+
+@numba.njit(cache=True, inline="always")
+def _double_rates(y: np.ndarray, tau: float, alpha: float, omega: float, acc: float, radius: float, height: float,
+                  rope: float, rigging: float, hook: float, payload: float, g: float, wind: float) -> np.ndarray:
+    """d``y``/dt of hook and payload (``y`` as in :func:`_integrate_double`) at ``tau`` s
+    into a step whose tip moves with constant slew acceleration ``acc``."""
+    a = alpha + omega * tau + 0.5 * acc * tau * tau
+    w = omega + acc * tau
+    ca, sa = math.cos(a), math.sin(a)
+    qddx = -radius * w * w * ca - radius * acc * sa
+    qddy = -radius * w * w * sa + radius * acc * ca
+    mu1, mu2 = _tensions(y, a, w, qddx, qddy, radius, height, rope, rigging, hook, payload, g, wind)
+    r1x, r1y, r1z = y[0] - radius * ca, y[1] - radius * sa, y[2] - height
+    r2x, r2y, r2z = y[6] - y[0], y[7] - y[1], y[8] - y[2]
+    d = np.empty(12)
+    d[0:3] = y[3:6]
+    d[3] = (-mu1 * r1x + mu2 * r2x) / hook
+    d[4] = (-mu1 * r1y + mu2 * r2y) / hook
+    d[5] = (-mu1 * r1z + mu2 * r2z) / hook - g
+    d[6:9] = y[9:12]
+    d[9] = wind * ca - mu2 * r2x / payload
+    d[10] = wind * sa - mu2 * r2y / payload
+    d[11] = -g - mu2 * r2z / payload
+    return d
+
+
+@numba.njit(cache=True)
+def _advance_double(y: np.ndarray, alpha: float, omega: float, rate: float, dt: float, radius: float,
+                    height: float, rope: float, rigging: float, hook: float, payload: float, g: float,
+                    inertia: float, tau_max: float, wind: float, ramp_step: float) -> tuple[float, float, float, float]:
+    """One step of the drive and the double pendulum, ``y`` in place (as :func:`_advance`:
+    the drive torque from the rope's tension at the step start, RK4 with the tip at
+    constant acceleration, then the rope and the rigging projected back onto their
+    lengths, the rope first). Returns the new slew angle and rate, the torque and the
+    acceleration."""
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    qx, qy = radius * ca, radius * sa
+    # the rope's tension for zero drive acceleration (centripetal only) sets tau_rope
+    mu1, _ = _tensions(y, alpha, omega, -radius * omega * omega * ca, -radius * omega * omega * sa, radius,
+                       height, rope, rigging, hook, payload, g, wind)
+    tau_rope = qx * mu1 * (y[1] - qy) - qy * mu1 * (y[0] - qx)
+    target = omega + min(max(rate - omega, -ramp_step), ramp_step)  # the controls' ramp
+    needed = inertia * (target - omega) / dt - tau_rope
+    tau = min(max(needed, -tau_max), tau_max)
+    acc = (tau + tau_rope) / inertia
+
+    h = 0.5 * dt
+    k1 = _double_rates(y, 0.0, alpha, omega, acc, radius, height, rope, rigging, hook, payload, g, wind)
+    k2 = _double_rates(y + h * k1, h, alpha, omega, acc, radius, height, rope, rigging, hook, payload, g, wind)
+    k3 = _double_rates(y + h * k2, h, alpha, omega, acc, radius, height, rope, rigging, hook, payload, g, wind)
+    k4 = _double_rates(y + dt * k3, dt, alpha, omega, acc, radius, height, rope, rigging, hook, payload, g, wind)
+    y += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    alpha = alpha + omega * dt + 0.5 * acc * dt * dt
+    omega = omega + acc * dt
+    # project back: the hook onto its rope about the tip, then the payload onto its rigging
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    hook_x, hook_v = _project(y[0:3], y[3:6], np.array([radius * ca, radius * sa, height]),
+                              np.array([-radius * omega * sa, radius * omega * ca, 0.0]), rope)
+    y[6:9], y[9:12] = _project(y[6:9], y[9:12], hook_x, hook_v, rigging)
+    y[0:3], y[3:6] = hook_x, hook_v
+    return alpha, omega, tau, acc
+
+
+@numba.njit(cache=True, inline="always")
+def _project(p: np.ndarray, v: np.ndarray, anchor: np.ndarray, anchor_v: np.ndarray,
+             length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Position and velocity of a point mass at ``p``, ``v`` moved onto the sphere of radius
+    ``length`` about ``anchor`` (moving at ``anchor_v``): the link vector rescaled, its
+    stretching rate removed."""
+    r = p - anchor
+    r = r * (length / math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]))
+    w = v - anchor_v
+    w = w - (w[0] * r[0] + w[1] * r[1] + w[2] * r[2]) / (length * length) * r
+    return anchor + r, anchor_v + w
 
 
 @numba.njit(cache=True, inline="always")
@@ -377,8 +585,9 @@ def _trace(out: np.ndarray, model: SlewModel) -> Trace:
     alpha = out[:, 1]
     tangential, radial, total = swing_components(out[:, 3:6], alpha)
     margin = out[:, 7]
+    payload = swing_components(out[:, 13:16], alpha)[2] if out.shape[1] > 13 else None
     return Trace(
         time=out[:, 0], slew_angle=alpha, slew_rate=out[:, 2], swing_tangential=tangential, swing_radial=radial,
         swing=total, carrier_tilt=out[:, 6], margin_m=margin, stability_margin=margin / model.static_margin(alpha),
-        drive_torque=out[:, 8], vertical_force=out[:, 9], cop=out[:, 10:12],
+        drive_torque=out[:, 8], vertical_force=out[:, 9], cop=out[:, 10:12], payload_swing=payload,
     )
