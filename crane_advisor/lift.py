@@ -45,7 +45,7 @@ from .ground import Mat, Soil, fmt_area, fmt_pressure, needed_mat_area
 from .shapers import Band, Shaper, ShaperType, default_params, design
 from .slewing import SlewCase, SlewResult
 from .stability import pad_reactions
-from .swing import natural_frequency
+from .swing import double_pendulum_frequencies, double_pendulum_rope_length, natural_frequency
 from .units import rpm_from_deg_s
 from .wind import DRAG_COEFFICIENT, chart_projected_area, permissible_wind_speed, wind_force
 
@@ -387,8 +387,15 @@ class Lift:
     @property
     def rope_band_m(self) -> tuple[float, float] | None:
         """(shortest, longest) rope length, m, in which the shaper keeps the residual swing
-        within the band's level (None: no band)."""
-        return self.band.pendulum_lengths(self.crane.gravity)
+        within the band's level (None: no band); with a rigged payload, the rope (tip to
+        hook) whose first mode is at the band's ends."""
+        crane, band = self.crane, self.band
+        if crane.rigging_length is None or band.low is None or band.high is None:
+            return band.pendulum_lengths(crane.gravity)
+        payload = self.gross_load_kg - crane.hook_mass
+        ends = [double_pendulum_rope_length(w, crane.rigging_length, crane.hook_mass, payload, crane.gravity)
+                for w in (band.high, band.low)]
+        return None if ends[0] is None or ends[1] is None else (ends[0], ends[1])
 
     @property
     def drive_max_deg_s(self) -> float:
@@ -644,7 +651,7 @@ def check_lift(crane: Crane, request: LiftRequest, progress: Callable[[int, int]
             notes.append(f"pad {i} carries no load at rest at slew angle {p.min_slew_angle_deg:g} deg: the rigid"
                          " carrier stands on the other pads there")
 
-    omega = natural_frequency(crane.rope_length, crane.gravity)
+    omega = _swing_mode(crane, gross)
     shaper = design(request.shaper, omega, 0.0, **dict(request.shaper_params))
     band = shaper.insensitivity(INSENSITIVITY_LEVEL)
 
@@ -673,6 +680,15 @@ def check_lift(crane: Crane, request: LiftRequest, progress: Callable[[int, int]
     return Lift(request=request, crane=crane, cell=cell, gross_load_kg=gross, utilisation=utilisation, pads=pads,
                 needed_mat_area_m2=needed, wind=wind, unshaped=unshaped, shaped=shaped, shaper=shaper, band=band,
                 reasons=reasons, notes=notes)
+
+
+def _swing_mode(crane: Crane, gross: float) -> float:
+    """The load's (first) swing mode, rad/s: sqrt(g / rope), or with a rigged payload the
+    double pendulum's mode 1 (``gross`` kg hanging, the hook block included)."""
+    if crane.rigging_length is None:
+        return natural_frequency(crane.rope_length, crane.gravity)
+    return double_pendulum_frequencies(crane.rope_length, crane.rigging_length, crane.hook_mass,
+                                       gross - crane.hook_mass, crane.gravity)[0]
 
 
 def _wind_check(crane: Crane, request: LiftRequest, gross: float) -> WindCheck:

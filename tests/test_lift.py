@@ -354,3 +354,21 @@ def test_a_wind_force_above_the_loads_weight_is_refused(lab: Crane):
 
     with pytest.raises(InputError, match="wind"):
         simulate(lab, SlewCase(0.9144, 0.7, 0.4, 10.0, wind_force_n=5.0), Engine.PENDULUM)
+
+
+def test_a_rigged_payloads_shaper_is_set_on_the_first_mode(lab_data, write_spec):
+    """With the payload rigged below a hook block the lift's shaper is designed on the double
+    pendulum's mode 1 for this load, and its rope band is the rope (tip to hook) whose mode 1
+    is at the band's ends."""
+    from crane_advisor.spec import parse_spec
+    from crane_advisor.swing import double_pendulum_frequencies
+
+    lab_data["hoist"].update(rope_length=0.35, rigging_length=0.2, hook_mass=0.3)
+    crane = Crane.from_spec(parse_spec(lab_data))
+    lift = check_lift(crane, LiftRequest(0.9144, 0.5, 0.2, engine=Engine.PENDULUM))
+    omega_1, _ = double_pendulum_frequencies(0.35, 0.2, 0.3, 0.2, crane.gravity)
+    assert lift.shaper.omega_n == pytest.approx(omega_1, rel=1e-12)
+    low, high = lift.rope_band_m
+    assert low < 0.35 < high
+    for rope, end in ((low, lift.band.high), (high, lift.band.low)):
+        assert double_pendulum_frequencies(rope, 0.2, 0.3, 0.2, crane.gravity)[0] == pytest.approx(end, rel=1e-9)

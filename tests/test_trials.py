@@ -195,3 +195,10 @@ def test_shaping_lowers_the_mean_peak_swing_in_a_small_study(cli, tmp_path):
     assert (tmp_path / "trials.csv").read_text().count("\n") == 7
     for trial in data["trials"]:
         assert (trial["completion_time_s"] is None) or not trial["tipped"]
+
+
+def test_a_rigged_payload_is_refused_by_the_operator_model(cli, lab_data, write_spec):
+    lab_data["hoist"].update(rope_length=0.35, rigging_length=0.2, hook_mass=0.3)
+    code, out, err = cli("trials", write_spec(lab_data), "--radius", "0.5", "--boom-length", "0.9144", "--load", "0.5",
+                         "--participants", "1", "--trials", "2", "--engine", "pendulum")
+    assert code == 2 and out == "" and "rigging_length" in err and "Traceback" not in err

@@ -398,7 +398,11 @@ def run_trial(crane: "Crane", base: SlewCase, course: Course, params: OperatorPa
     outcome : TrialOutcome
     """
     from ..engines import Engine, open_simulator, simulate
+    from ..errors import InputError
 
+    if crane.rigging_length is not None:
+        raise InputError("trials: the model operator drives a single-pendulum load; this crane's payload is"
+                         " rigged below the hook (hoist.rigging_length)")
     engine = Engine(engine)
     model = slew_model(crane, base.with_(command=CommandKind.UNSHAPED))
     drive = make_drive(model, shaped, dict(base.shaper_params))
