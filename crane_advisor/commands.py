@@ -16,6 +16,7 @@ A rate sample ``rate[k]`` is held over [k dt, (k+1) dt): the commanded angle is
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from enum import StrEnum
 from typing import TYPE_CHECKING, Any
@@ -25,7 +26,7 @@ import numpy as np
 from .errors import InputError
 from .numerics import MAX_STEPS
 from .shapers.analysis import Shaper
-from .shapers.digital import DigitalShaper, convolve_signal, digitize, digitize_dt
+from .shapers.digital import DigitalShaper, convolve_signal, convolve_varying, digitize, digitize_dt
 
 if TYPE_CHECKING:
     from .profiles import Series
@@ -177,11 +178,19 @@ def _digital(shaper: Shaper | DigitalShaper, dt: float) -> DigitalShaper:
     raise InputError(f"shaper: expected a Shaper or DigitalShaper, got {type(shaper).__name__}")
 
 
-def shaped_rate_reference(r: Any, dt: float, shaper: Shaper | DigitalShaper, eta: float, v_limit: float,
-                          rate0: float = 0.0) -> np.ndarray:
+def shaped_rate_reference(r: Any, dt: float, shaper: Shaper | DigitalShaper | Sequence[DigitalShaper], eta: float,
+                          v_limit: float, rate0: float = 0.0) -> np.ndarray:
     """Slew-rate reference from the joystick deflection, seed eqs. 4-7.
 
     ``sat(rate0 + eta dt cumsum(a * r), -v_limit, v_limit)``, a the digitised shaper.
+
+    A time-varying shaper, one digital shaper per sample (re-designed on a hoisted rope's
+    length at each output sample's time), is convolved with the unshaped rate instead:
+    ``sat(rate0 + eta dt sum_i a_i(k) R[k - s_i(k)], ...)``, ``R = cumsum(r)``. For one
+    shaper the two are the same (summation and convolution commute); with impulse times that
+    change from sample to sample, convolving the acceleration would skip or repeat input
+    samples and leave a rate behind once the joystick's sum is back at zero, while this
+    returns exactly to ``rate0`` there (a rest-to-rest slew stays one).
 
     Parameters
     ----------
@@ -189,8 +198,8 @@ def shaped_rate_reference(r: Any, dt: float, shaper: Shaper | DigitalShaper, eta
         Joystick deflection, dimensionless, in [-1, 1], one value per ``dt``.
     dt : float
         Sample period, s.
-    shaper : Shaper or DigitalShaper
-        Digitised at 1/dt if it is not already.
+    shaper : Shaper or DigitalShaper or sequence of DigitalShaper
+        Digitised at 1/dt if it is not already; a sequence: one per sample of ``r``.
     eta : float
         Drive acceleration tau_max / J_eq, rad/s^2.
     v_limit : float
@@ -220,6 +229,10 @@ def shaped_rate_reference(r: Any, dt: float, shaper: Shaper | DigitalShaper, eta
         raise InputError("r: joystick deflection must be finite numbers")
     if x.size and float(np.max(np.abs(x))) > 1.0 + 1e-12:
         raise InputError(f"r: joystick deflection must be in [-1, 1], got {float(np.max(np.abs(x))):g}")
+    if isinstance(shaper, Sequence):
+        unshaped = np.cumsum(x)
+        return np.clip(rate0 + eta * dt * convolve_varying([_digital(sh, dt) for sh in shaper], unshaped),
+                       -v_limit, v_limit)
     u = convolve_signal(_digital(shaper, dt), x)
     return np.clip(rate0 + eta * dt * np.cumsum(u), -v_limit, v_limit)
 
@@ -267,7 +280,8 @@ def unshaped_command(angle: float, speed: float, dt: float) -> SlewCommand:
     return SlewCommand(np.arange(n + 1) * dt, rate, dt, CommandKind.UNSHAPED, angle, float(np.max(np.abs(rate))))
 
 
-def shaped_command(shaper: Shaper, eta: float, angle: float, speed: float, dt: float) -> SlewCommand:
+def shaped_command(shaper: Shaper, eta: float, angle: float, speed: float, dt: float,
+                   schedule: Callable[[int], Sequence[Shaper]] | None = None) -> SlewCommand:
     """Rest-to-rest shaped slew (seed eqs. 4-7 with a push - coast - brake joystick).
 
     Joystick: +rho for P s, 0 for C s, -rho for P s, through ``shaper`` (digitised at
@@ -284,6 +298,11 @@ def shaped_command(shaper: Shaper, eta: float, angle: float, speed: float, dt: f
     sum(rate) dt == angle (scaling keeps zero vibration and never raises the peak).
     The rate ends at exactly 0.
 
+    With a ``schedule`` (a time-varying shaper: hoisting while slewing) output sample k is
+    shaped by ``schedule(n)[k]`` (:func:`shaped_rate_reference`, convolving the unshaped
+    rate); ``shaper`` (the design at the start) gives the gain, and the push lasts at least
+    the longest shaper of the command (the command is lengthened until it covers it).
+
     Parameters
     ----------
     shaper : Shaper
@@ -296,6 +315,9 @@ def shaped_command(shaper: Shaper, eta: float, angle: float, speed: float, dt: f
         Peak slew speed wanted, rad/s.
     dt : float
         Sample period, s.
+    schedule : callable, optional
+        ``schedule(n)``: the shapers of output samples 0 .. n-1 (same type and gain as
+        ``shaper``); None: ``shaper`` throughout.
 
     Returns
     -------
@@ -317,22 +339,25 @@ def shaped_command(shaper: Shaper, eta: float, angle: float, speed: float, dt: f
     if not gain > 0:
         raise InputError(f"shaper {shaper.name}: gain {gain:g} must be positive for a slew command")
     n_last = int(digital.samples[-1])
-    n_push = max(1, n_last, _whole_samples(speed / (gain * eta), dt, "shaped command: the push"))
-    coast = delta / speed - n_push * dt
-    if coast >= 0:
-        n_coast = _whole_samples(coast, dt, "shaped command: the coast")
-        rho = speed / (gain * eta * n_push * dt)
-    else:  # too short to reach the speed: no coast, lower peak
-        n_coast = 0
-        n_push = max(1, n_last, _whole_samples(math.sqrt(delta / (gain * eta)), dt, "shaped command: the push"))
-        rho = delta / (gain * eta * (n_push * dt) ** 2)
-    rho = min(rho, 1.0)  # guards the last ulp; rho <= 1 by construction
-    end = 2 * n_push + n_coast - 1 + n_last  # from this sample on the rate is 0 (sum r = 0)
-    _check_samples(end + 1, f"shaped command: {(end + 1) * dt:.4g} s at {1 / dt:.4g} Hz")
+    varying: list[DigitalShaper] = []
+    while True:
+        n_push, n_coast, rho = _push_and_coast(delta, speed, gain * eta, n_last, dt)
+        end = 2 * n_push + n_coast - 1 + n_last  # from this sample on the rate is 0 (sum r = 0)
+        _check_samples(end + 1, f"shaped command: {(end + 1) * dt:.4g} s at {1 / dt:.4g} Hz")
+        if schedule is None:
+            break
+        varying = [digitize_dt(sh, dt) for sh in schedule(end + 1)]
+        longest = max(int(sh.samples[-1]) for sh in varying)
+        if longest <= n_last:
+            break
+        n_last = longest
     r = np.zeros(end + 1)
     r[:n_push] = rho
     r[n_push + n_coast: 2 * n_push + n_coast] = -rho
-    rate = shaped_rate_reference(r, dt, digital, eta, math.inf)
+    rate = shaped_rate_reference(r, dt, varying or digital, eta, math.inf)
+    if varying:  # the first sample whose every impulse delays the joystick past its end
+        delays = np.array([int(sh.samples[-1]) for sh in varying])
+        end = int(np.nonzero(np.arange(end + 1) - delays >= 2 * n_push + n_coast - 1)[0][0])
     rate[end:] = 0.0
     achieved = float(np.sum(rate) * dt)
     if not achieved > 0:
@@ -341,6 +366,22 @@ def shaped_command(shaper: Shaper, eta: float, angle: float, speed: float, dt: f
     rate *= sign
     return SlewCommand(np.arange(rate.size) * dt, rate, dt, CommandKind.SHAPED, angle, float(np.max(np.abs(rate))),
                        shaper, sign * r)
+
+
+def _push_and_coast(delta: float, speed: float, push_rate: float, n_last: int, dt: float) -> tuple[int, int, float]:
+    """The push and coast of :func:`shaped_command` (samples) and its deflection rho, for a
+    slew of ``delta`` rad at ``speed`` rad/s, a push of full deflection accelerating at
+    ``push_rate`` (gain x eta, rad/s^2), a shaper lasting ``n_last`` samples of ``dt`` s."""
+    n_push = max(1, n_last, _whole_samples(speed / push_rate, dt, "shaped command: the push"))
+    coast = delta / speed - n_push * dt
+    if coast >= 0:
+        n_coast = _whole_samples(coast, dt, "shaped command: the coast")
+        rho = speed / (push_rate * n_push * dt)
+    else:  # too short to reach the speed: no coast, lower peak
+        n_coast = 0
+        n_push = max(1, n_last, _whole_samples(math.sqrt(delta / push_rate), dt, "shaped command: the push"))
+        rho = delta / (push_rate * (n_push * dt) ** 2)
+    return n_push, n_coast, min(rho, 1.0)  # min guards the last ulp; rho <= 1 by construction
 
 
 def resample(times: Any, values: Any, dt: float) -> tuple[np.ndarray, np.ndarray]:

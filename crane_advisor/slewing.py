@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from enum import StrEnum
 from typing import Any
 
 import numpy as np
@@ -25,7 +26,7 @@ from .crane import GROUND_CLEARANCE, Crane, clears_ground
 from .errors import InputError, SimulationError
 from .geometry import BoomPose
 from .numerics import TimeScales, check_steps, check_time_step
-from .shapers import ShaperType, default_params, design
+from .shapers import Shaper, ShaperType, default_params, design
 from .stability import governing_tipping_load, pad_reactions
 from .swing import double_pendulum_frequencies, natural_frequency
 
@@ -33,6 +34,8 @@ __all__ = [
     "TIP_TILT_DEG",
     "LIFT_OFF_M",
     "GROUND_CLEARANCE",
+    "MIN_ROPE_FRACTION",
+    "ShaperRope",
     "SlewCase",
     "SlewModel",
     "Trace",
@@ -42,6 +45,9 @@ __all__ = [
     "traces_csv",
     "resolve_case",
     "build_command",
+    "simulated_steps",
+    "rope_limits",
+    "check_hoist",
     "summarize",
     "swing_components",
 ]
@@ -64,6 +70,20 @@ FOLLOW_FRACTION = 0.98
 #: Centre of pressure this close to a tipping line (m) means the far side has lifted:
 #: PyBullet's contacts sit at the pad centres, so a lifted side puts it on the line.
 LIFT_OFF_M = 1e-4
+#: Shortest rope hoisting may reach, as a fraction of the initial rope (``--hoist-rate``).
+MIN_ROPE_FRACTION = 0.1
+
+
+class ShaperRope(StrEnum):
+    """The rope length a shaped command's shaper is designed on while hoisting: the
+    ``fixed`` initial rope, or ``adaptive``, re-designed at every sample's rope length.
+
+    >>> ShaperRope("fixed") is ShaperRope.FIXED
+    True
+    """
+
+    FIXED = "fixed"
+    ADAPTIVE = "adaptive"
 
 
 def _default_shaper_params() -> tuple[tuple[str, float], ...]:
@@ -101,6 +121,13 @@ class SlewCase:
         Steady horizontal wind force on the payload, N, acting radially outward from the
         slew axis along the boom (at every instant the direction that adds the most
         overturning moment); the load starts at rest in its wind-deflected equilibrium.
+    hoist_rate_m_s : float
+        Hoisting while slewing, m/s: the rope's length is ``L0 + V t`` from the slew's start
+        (t = 0) to the end of the settling; positive lengthens it (lowers the load),
+        negative shortens it. One pendulum only (not with ``hoist.rigging_length``).
+    shaper_rope : ShaperRope
+        While hoisting, whether a shaped command's shaper is re-designed at every sample's
+        rope length (``adaptive``) or kept at the initial rope's (``fixed``).
     """
 
     boom_length_m: float
@@ -117,6 +144,8 @@ class SlewCase:
     stop_on_tip: bool = True
     profile: tuple[tuple[float, float], ...] | None = None
     wind_force_n: float = 0.0
+    hoist_rate_m_s: float = 0.0
+    shaper_rope: ShaperRope = ShaperRope.ADAPTIVE
 
     def with_(self, **changes: Any) -> "SlewCase":
         """A copy with ``changes``."""
@@ -140,6 +169,8 @@ class SlewCase:
             "stop_on_tip": self.stop_on_tip,
             "profile": [list(p) for p in self.profile] if self.profile else None,
             "wind_force_n": self.wind_force_n,
+            "hoist_rate_m_s": self.hoist_rate_m_s,
+            "shaper_rope": ShaperRope(self.shaper_rope).value if shaped else None,
         }
 
 
@@ -245,6 +276,8 @@ class SlewModel:
         block is part of the one pendulum's load).
     omega_2 : float or None
         The double pendulum's second swing mode, rad/s (None: one pendulum).
+    hoist_rate : float
+        m/s, the rope's rate of lengthening from the slew's start (0: a fixed rope).
     """
 
     crane: Crane
@@ -261,6 +294,12 @@ class SlewModel:
     rigging_length: float | None = None
     hook_mass: float = 0.0
     omega_2: float | None = None
+    hoist_rate: float = 0.0
+
+    def rope_at(self, time: Any) -> Any:
+        """The rope's length (m) at ``time`` (s, from the slew's start; a float or an array):
+        ``rope_length + hoist_rate x time``."""
+        return self.rope_length + self.hoist_rate * np.asarray(time, dtype=float)
 
     @property
     def payload(self) -> float:
@@ -366,6 +405,14 @@ def slew_model(crane: Crane, case: SlewCase) -> SlewModel:
     if crane.drive.max_acceleration_deg_s2 is not None:
         eta = min(eta, math.radians(crane.drive.max_acceleration_deg_s2))
     rise = math.radians(crane.drive.max_speed_deg_s) / eta
+    hoist = case.hoist_rate_m_s
+    if not math.isfinite(hoist):
+        raise InputError(f"--hoist-rate: must be a finite rate in m/s, got {hoist!r}")
+    if hoist and rigging is not None:
+        raise InputError(
+            f"--hoist-rate: hoisting while slewing is simulated for one pendulum only; this load hangs on"
+            f" {rigging:g} m of rigging below the hook block (hoist.rigging_length or --rigging)"
+        )
     omega_2 = None
     if rigging is None:
         omega_n = natural_frequency(rope, crane.gravity)
@@ -391,7 +438,75 @@ def slew_model(crane: Crane, case: SlewCase) -> SlewModel:
         rigging_length=rigging,
         hook_mass=hook,
         omega_2=omega_2,
+        hoist_rate=hoist,
     )
+
+
+def simulated_steps(command: SlewCommand, model: SlewModel) -> int:
+    """The steps an engine simulates: the command's samples and the settling after it.
+
+    Parameters
+    ----------
+    command : SlewCommand
+        The slew-rate reference.
+    model : SlewModel
+        The case's rigid-body model (time step and settling time).
+
+    Returns
+    -------
+    int
+    """
+    return len(command.rate) + int(math.ceil(model.settle_time / model.dt))
+
+
+def rope_limits(model: SlewModel) -> tuple[float, float]:
+    """The shortest and the longest rope (m) hoisting may reach on ``model``: a
+    :data:`MIN_ROPE_FRACTION` of the initial rope, and the rope whose load clears the ground
+    by :data:`GROUND_CLEARANCE` of it below the boom tip.
+
+    Parameters
+    ----------
+    model : SlewModel
+        The case's rigid-body model (initial rope and boom-tip height).
+
+    Returns
+    -------
+    tuple of float
+    """
+    return MIN_ROPE_FRACTION * model.rope_length, model.pose.tip_z / (1 + GROUND_CLEARANCE)
+
+
+def check_hoist(model: SlewModel, duration_s: float) -> None:
+    """InputError naming ``--hoist-rate`` unless the rope of ``model`` stays within its
+    limits for ``duration_s`` s of hoisting from the slew's start: at least
+    :data:`MIN_ROPE_FRACTION` of the initial rope, and short enough for the load to clear
+    the ground by :data:`GROUND_CLEARANCE` of the rope (:func:`~crane_advisor.crane.clears_ground`);
+    and unless the time step resolves the swing of the shortest rope reached.
+
+    Parameters
+    ----------
+    model : SlewModel
+        The case's rigid-body model (a fixed rope passes).
+    duration_s : float
+        Simulated time, s.
+    """
+    rate = model.hoist_rate
+    if not rate:
+        return
+    start, end = model.rope_length, float(model.rope_at(duration_s))
+    shortest, longest = rope_limits(model)
+    if not shortest <= end <= longest:
+        raise InputError(
+            f"--hoist-rate: {rate:g} m/s over the {duration_s:.4g} s simulated (slew and settling) takes the rope"
+            f" from {start:.4g} m to {end:.4g} m; it must stay within [{shortest:.4g}, {longest:.4g}] m"
+            f" ({MIN_ROPE_FRACTION:g} x the initial rope, and the load {GROUND_CLEARANCE:g} x the rope clear of the"
+            f" ground below the {model.pose.tip_z:.4g} m boom tip): a hoist rate within"
+            f" [{(shortest - start) / duration_s:.4g}, {(longest - start) / duration_s:.4g}] m/s"
+        )
+    crane = model.crane
+    rise = math.radians(crane.drive.max_speed_deg_s) / model.eta
+    scales = TimeScales.of(min(start, end), crane.gravity, drive_rise_s=rise, rocking_s=crane.rocking_time_s)
+    check_time_step(model.dt, scales, f"--hoist-rate: the rope reaches {end:.4g} m, and the time step")
 
 
 def _least_duration(case: SlewCase) -> float:
@@ -410,7 +525,26 @@ def build_command(case: SlewCase, model: SlewModel) -> SlewCommand:
     target rate to the current rate +- ramp x dt (:attr:`SlewModel.ramp`). Every shaper is
     designed on ``model.omega_n`` (with rigging, the double pendulum's first mode); the
     two-mode shaper's ``second_mode_ratio`` is the model's omega_2 / omega_n when it has
-    rigging (replacing a given one)."""
+    rigging (replacing a given one).
+
+    While hoisting (``case.hoist_rate_m_s``) with ``shaper_rope`` adaptive, the shaper is
+    re-designed at every output sample's rope length, ``omega_n(t) = sqrt(g / L(t))`` at
+    ``t = k dt`` (the length at the sample's own time, not at the joystick input's it
+    delays): a time-varying convolution (:func:`~crane_advisor.commands.shaped_command`).
+    That is what a drive controller can do on line, knowing the present rope length from
+    the hoist and re-designing every sample from past joystick samples only; designing at
+    each input's time instead moves an impulse by O(V tau / L) of its delay tau, the same
+    order, and the benchmark (``benchmarks/hoisting.py``) shows the chosen convention
+    leaving at most the fixed-rope residual.
+    Raises InputError naming ``--hoist-rate`` when the rope leaves its limits over the
+    simulated time (:func:`check_hoist`)."""
+    command = _reference(case, model)
+    check_hoist(model, simulated_steps(command, model) * model.dt)
+    return command
+
+
+def _reference(case: SlewCase, model: SlewModel) -> SlewCommand:
+    """The command of :func:`build_command`, before the hoist's check."""
     angle = math.radians(case.end_deg - case.start_deg)
     direction = math.copysign(1.0, angle)
     speed = math.radians(case.speed_deg_s)
@@ -431,7 +565,14 @@ def build_command(case: SlewCase, model: SlewModel) -> SlewCommand:
                 raise InputError("shaper two-mode: this crane's load is one pendulum; give the hook block's"
                                  " rigging (hoist.rigging_length, or simulate --rigging) for its second mode")
         shaper = design(case.shaper, model.omega_n, **params)
-        command = shaped_command(shaper, model.eta, abs(angle), speed, model.dt)
+        schedule = None
+        if model.hoist_rate and ShaperRope(case.shaper_rope) is ShaperRope.ADAPTIVE:
+            def schedule(samples: int) -> list[Shaper]:
+                # within the limits: a rope beyond them is refused below, over the whole simulated time
+                lengths = np.clip(model.rope_at(np.arange(samples) * model.dt), *rope_limits(model))
+                return [design(case.shaper, natural_frequency(float(rope), model.crane.gravity), **params)
+                        for rope in lengths]
+        command = shaped_command(shaper, model.eta, abs(angle), speed, model.dt, schedule)
     joystick = None if command.joystick is None else direction * command.joystick
     return replace(command, rate=direction * command.rate, target_angle=direction * command.target_angle,
                    joystick=joystick)
@@ -545,7 +686,8 @@ class SlewResult:
     exceeds_drive_max: bool  # the crane slewed faster than the drive's rated max speed
     case: dict
     engine: str
-    rope_length_m: float
+    rope_length_m: float  # at the slew's start
+    final_rope_length_m: float  # at the end of the simulation (hoisting while slewing)
     rigging_length_m: float | None  # hook to payload (None: one pendulum)
     omega_n_rad_s: float  # with rigging: the first swing mode
     omega_2_rad_s: float | None  # the second swing mode (None: one pendulum)
@@ -559,7 +701,7 @@ class SlewResult:
         """Plain data for JSON: the metrics and the case's main fields."""
         data = {k: v for k, v in self.__dict__.items() if k not in ("trace", "case")}
         for name in ("radius_m", "boom_length_m", "load_kg", "speed_deg_s", "command", "shaper", "shaper_params",
-                     "start_deg", "end_deg"):
+                     "start_deg", "end_deg", "hoist_rate_m_s", "shaper_rope"):
             data[name] = self.case[name]
         return data
 
@@ -661,6 +803,7 @@ def summarize(trace: Trace, command: SlewCommand, model: SlewModel, case: SlewCa
         case=case.key(),
         engine=engine,
         rope_length_m=model.rope_length,
+        final_rope_length_m=float(model.rope_at(t[-1])),
         rigging_length_m=model.rigging_length,
         omega_n_rad_s=model.omega_n,
         omega_2_rad_s=model.omega_2,

@@ -9,6 +9,7 @@ import typer
 
 from ..commands import CommandKind
 from ..engines import Engine
+from ..slewing import ShaperRope
 from .options import (
     ConfigOpt,
     DlOpt,
@@ -55,6 +56,8 @@ def simulate(
     config: ConfigOpt = None,
     rigging: Annotated[str | None, typer.Option("--rigging", help="Hook block to payload centre of mass (m, or with a unit; overrides hoist.rigging_length): the hook block hangs on the rope and the payload this far below it, a double pendulum.", metavar="L")] = None,
     hook_mass: Annotated[str | None, typer.Option("--hook-mass", help="Hook block mass (kg, or with a unit; overrides hoist.hook_mass).", metavar="M")] = None,
+    hoist_rate: Annotated[str, typer.Option("--hoist-rate", help="Hoist while slewing (m/s, or with a unit such as '12 m/min'): the rope's length follows L0 + V t from the slew's start through the settling; positive lowers the load (the rope lengthens), negative hoists it up. One pendulum only (not with rigging).", metavar="V")] = "0",
+    shaper_rope: Annotated[ShaperRope, typer.Option("--shaper-rope", help="While hoisting, the shaped command's shaper: adaptive (re-designed at every sample's rope length) or fixed (designed on the initial rope).")] = ShaperRope.ADAPTIVE,
 ) -> None:
     """Simulate a 90 deg slew (by default 90 -> 180 deg, boom ending over the rear) and
     report whether the crane tips, the payload swing and the stability margin.
@@ -68,6 +71,12 @@ def simulate(
     the rigging length below it: ``--load`` is then the payload alone, and the slew is
     simulated with payload + hook block as the hanging load (the chart's rated load, the
     default, is that sum). The payload swing is the rigging's inclination from vertical.
+
+    With ``--hoist-rate V`` the rope's length is ``L0 + V t`` from the slew's start to the
+    end of the settling, in every engine, and a shaped command's shaper is re-designed at
+    every sample's rope length (``--shaper-rope adaptive``, the default) or kept at the
+    initial rope's (``fixed``). A rate that would take the rope below a tenth of its length
+    or put the load on the ground is refused.
     """
     from rich.table import Table
 
@@ -107,6 +116,7 @@ def simulate(
         speed_fraction=speed_fraction,
         command=command, shaper=shaper_type, shaper_params=tuple(shaper_params(shaper_type, dl=dl).items()),
         start_deg=start_deg, end_deg=end_deg, time_step_s=time_step,
+        hoist_rate_m_s=quantity(hoist_rate, "m/s", "--hoist-rate"), shaper_rope=shaper_rope,
         profile=read_slew_profile(profile).pairs() if profile else None,
     )
     commands = [CommandKind.UNSHAPED, CommandKind.SHAPED] if compare else [command]
@@ -141,13 +151,14 @@ def simulate(
     table.add_column("")
     for r in results:
         table.add_column(f"{r.case['command']} {r.case['speed_deg_s']:.1f} deg/s", justify="right")
-    for key, label, fmt in _metrics(TIP_TILT_DEG, crane.rigging_length is not None):
+    for key, label, fmt in _metrics(TIP_TILT_DEG, crane.rigging_length is not None, bool(case.hoist_rate_m_s)):
         table.add_row(label, *[fmt(getattr(r, key)) for r in results])
     console().print(table)
 
 
-def _metrics(tip_tilt_deg: float, double: bool) -> list:
-    """The table's rows (field, label, format); with ``double`` (rigging) the payload's swing too."""
+def _metrics(tip_tilt_deg: float, double: bool, hoisting: bool) -> list:
+    """The table's rows (field, label, format); with ``double`` (rigging) the payload's swing
+    too, with ``hoisting`` the rope's length at the start and the end."""
     from ..formatting import fmt_fixed, fmt_number
 
     def force(newtons: float) -> str:
@@ -159,6 +170,10 @@ def _metrics(tip_tilt_deg: float, double: bool) -> list:
          lambda v: "-" if v is None else f"{v:.2f} deg"),
     ] if double else []
     rope = "; rope, tip to hook" if double else ""
+    lengths = [
+        ("rope_length_m", "rope length at the start", lambda v: f"{v:.4g} m"),
+        ("final_rope_length_m", "rope length at the end (hoisting)", lambda v: f"{v:.4g} m"),
+    ] if hoisting else []
     return [
         ("tipped", "tipped", lambda v: "YES" if v else "no"),
         ("tip_time_s", "tip time", lambda v: "-" if v is None else f"{v:.2f} s"),
@@ -178,6 +193,7 @@ def _metrics(tip_tilt_deg: float, double: bool) -> list:
         ("peak_drive_torque_n_m", "peak drive torque", lambda v: fmt_number(v, "N m")),
         ("peak_slew_rate_deg_s", "peak slew rate", lambda v: f"{v:.2f} deg/s"),
         ("final_slew_angle_deg", "final slew angle", lambda v: f"{v:.2f} deg"),
+        *lengths,
         ("time_step_s", "time step (refined: near a threshold, re-run at 1/4)", lambda v: f"{1000 * v:.4g} ms"),
         ("refined", "refined", lambda v: "yes" if v else "no"),
     ]

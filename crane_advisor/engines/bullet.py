@@ -14,7 +14,21 @@ rigging length (``hoist.rigging_length``) the load is two point-like spheres: th
 block on the spherical joint at the boom tip, and the payload on a second spherical joint
 at the hook, each link a massless rigid rope; both joints are freed the same way. A steady
 wind force on the payload is applied every step (``applyExternalForce`` at its centre of
-mass). The
+mass).
+
+Hoisting while slewing (``SlewCase.hoist_rate_m_s``, one pendulum only): a spherical
+joint cannot change length, so the rope becomes the spherical joint at the tip (on a
+link of 1e-6 of the load) followed by a prismatic joint along the rope carrying the load,
+built only when the rate is not zero (so a fixed rope is the same multibody, bit for bit).
+The prismatic joint is a velocity motor, every step at the rate that covers the rest of the
+way from its present extension to ``L((k + 1) dt) - L0`` (force cap 1000 load weights,
+far above the rope's tension; no damping): the rope follows ``L0 + V t`` within 3e-6
+relative (1.2e-6 measured on the lab crane at -0.06 m/s; a test), and it carries the
+rope's tension like the rigid link. Rebuilding the multibody at each length
+was not chosen: it would lose the swing's state (PyBullet restores a state only into the
+same multibody) and cost milliseconds per step. The link states PyBullet reports are those
+of the step before, so the recorded rope lags one step of hoisting (as the recorded swing
+lags, with or without hoisting). The
 slew drive is PyBullet's VELOCITY_CONTROL with ``force = slew.max_torque``: a
 velocity constraint whose impulse per step is capped at tau_max dt, i.e. a
 torque-limited speed controller as the seed paper uses. With a ramp
@@ -40,6 +54,7 @@ from ..slewing import (
     SlewResult,
     Trace,
     build_command,
+    simulated_steps,
     slew_model,
     summarize,
     swing_components,
@@ -70,6 +85,11 @@ SETTLE_S = 0.25  # s on the pads before the slew starts, drive holding
 PAD_FRICTION = 1.0
 PAYLOAD_RADIUS_FRACTION = 0.01  # payload sphere radius / rope: 4e-5 relative period shift
 SAMPLES_PER_PERIOD = 64  # recorded samples per swing period
+#: While hoisting, the spherical rope joint's link (at the boom tip) weighs this fraction of the
+#: load: PyBullet's links need a mass; at the tip it moves with the boom, 1e-6 of the load.
+HOIST_LINK_MASS_FRACTION = 1e-6
+#: The hoist's force limit, in load weights: never reached, so the rope's length is imposed.
+HOIST_FORCE_WEIGHTS = 1e3
 
 
 class BulletWorld:
@@ -132,6 +152,9 @@ class BulletWorld:
             links[1] = (model.hook_mass, tip, [0, 0, -model.rope_length], pb.JOINT_SPHERICAL)
             links.append((model.payload, [0, 0, -model.rope_length], [0, 0, -model.rigging_length],
                           pb.JOINT_SPHERICAL))
+        elif model.hoist_rate:  # the rope's direction on the spherical joint, its length on a prismatic one
+            links[1] = (HOIST_LINK_MASS_FRACTION * model.load, tip, [0, 0, 0], pb.JOINT_SPHERICAL)
+            links.append((model.load, [0, 0, 0], [0, 0, -model.rope_length], pb.JOINT_PRISMATIC))
         body = pb.createMultiBody(
             baseMass=crane.carrier_mass,
             baseCollisionShapeIndex=pad_shape,
@@ -146,7 +169,7 @@ class BulletWorld:
             linkInertialFrameOrientations=[slew_frame] + [[0, 0, 0, 1]] * (len(links) - 1),
             linkParentIndices=list(range(len(links))),
             linkJointTypes=[link[3] for link in links],
-            linkJointAxis=[[0, 0, 1]] * len(links),
+            linkJointAxis=[[0, 0, -1] if link[3] == pb.JOINT_PRISMATIC else [0, 0, 1] for link in links],
             physicsClientId=c,
         )
         self.body = body
@@ -162,6 +185,9 @@ class BulletWorld:
         # the load at rest in the wind: the rope leans outward, a rotation about the boom frame's -y;
         # with rigging the payload's link leans further, relative to the hook's
         leans = [(links[1][0], load_r, model.wind_deflection)]
+        if model.hoist_rate:
+            pb.changeDynamics(body, 2, localInertiaDiagonal=[0.4 * model.load * load_r**2] * 3, linearDamping=0.0,
+                              angularDamping=0.0, jointDamping=0.0, physicsClientId=c)
         if model.rigging_length is not None:
             leans.append((model.payload, PAYLOAD_RADIUS_FRACTION * model.rigging_length,
                           model.payload_wind_deflection - model.wind_deflection))
@@ -179,6 +205,7 @@ class BulletWorld:
                 positionGain=0, velocityGain=0, force=[0, 0, 0], physicsClientId=c,
             )
         self.payload_link = len(links) - 1
+        self.hoisted = bool(model.hoist_rate)
         self.hold(0.0, crane.drive.max_torque_n_m)
         return body
 
@@ -206,11 +233,26 @@ class BulletWorld:
         body = self.build(model, start_angle)
         self.model = model
         self.target = 0.0
+        self.steps = 0
         for _ in range(int(round(SETTLE_S / model.dt))):
             if model.wind_force:
                 self.push(model.wind_force)
+            self.hoist(0.0)
             pb.stepSimulation(physicsClientId=self.client)
         return body
+
+    def hoist(self, time: float) -> None:
+        """Drive the prismatic rope joint (built while hoisting only) to the rope's length at
+        ``time`` s from the slew's start, landing there at the end of this step: a velocity
+        motor (the strongest :data:`HOIST_FORCE_WEIGHTS` x the load's weight) at the rate
+        that covers the step's change of length, from the joint's present extension."""
+        if not self.hoisted:
+            return
+        model, c = self.model, self.client
+        extension = pb.getJointState(self.body, 2, physicsClientId=c)[0]
+        target = float(model.rope_at(time)) - model.rope_length
+        pb.setJointMotorControl2(self.body, 2, pb.VELOCITY_CONTROL, targetVelocity=(target - extension) / model.dt,
+                                 force=HOIST_FORCE_WEIGHTS * model.load * model.crane.gravity, physicsClientId=c)
 
     def step(self, rate: float) -> None:
         """One physics step with the slew-rate reference ``rate`` (rad/s).
@@ -231,6 +273,8 @@ class BulletWorld:
             self.target = rate
         if model.wind_force:
             self.push(model.wind_force)
+        self.steps += 1
+        self.hoist(self.steps * model.dt)
         pb.stepSimulation(physicsClientId=c)
 
     def ground_reaction(self) -> tuple[float, float, float]:
@@ -251,12 +295,14 @@ class BulletWorld:
         c = self.client
         angle, speed, _, applied = pb.getJointState(self.body, 0, physicsClientId=c)
         _, (qx, qy, _, _) = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
-        return angle, speed, applied, self.link_vector(1), (qx, qy)
+        return angle, speed, applied, self.link_vector(1, 2 if self.hoisted else 1), (qx, qy)
 
-    def link_vector(self, link: int) -> tuple[float, float, float]:
-        """From the joint of ``link`` to its centre of mass, m: the rope (1) or the rigging (2)."""
-        state = pb.getLinkState(self.body, link, physicsClientId=self.client)
-        end, joint = state[0], state[4]
+    def link_vector(self, link: int, end_link: int | None = None) -> tuple[float, float, float]:
+        """From the joint of ``link`` to the centre of mass of ``end_link`` (default: the same
+        link), m: the rope (1; while hoisting, to the load on the prismatic link 2) or the
+        rigging (2)."""
+        joint = pb.getLinkState(self.body, link, physicsClientId=self.client)[4]
+        end = pb.getLinkState(self.body, link if end_link is None else end_link, physicsClientId=self.client)[0]
         return end[0] - joint[0], end[1] - joint[1], end[2] - joint[2]
 
     # -- one slew ---------------------------------------------------------------------
@@ -267,9 +313,9 @@ class BulletWorld:
         command = build_command(case, model)
         self.start(model, math.radians(case.start_deg))
         n_command = len(command.rate)
-        n_total = n_command + int(math.ceil(model.settle_time / model.dt))
+        n_total = simulated_steps(command, model)
         rates = command.rate.tolist() + [0.0] * (n_total - n_command)
-        every = record_interval(model)
+        every = record_interval(model, n_total)
         double = model.rigging_length is not None
         rec = np.empty((n_total // every + 1, 15 if double else 12))
         tip_cos = math.cos(math.radians(TIP_TILT_DEG))
@@ -300,12 +346,14 @@ class BulletWorld:
         )
 
 
-def record_interval(model: SlewModel) -> int:
+def record_interval(model: SlewModel, steps: int) -> int:
     """Steps between recorded samples, with or without a kept trace: at least
     SAMPLES_PER_PERIOD per swing period (peak swing and margin minima resolved to
-    1 - cos(pi / 64) = 0.12 %; with rigging, per period of the faster second mode). The
-    ground reaction of a sample is the mean over its interval."""
+    1 - cos(pi / 64) = 0.12 %; with rigging, per period of the faster second mode; while
+    hoisting, of the shortest rope over the ``steps`` simulated). The ground reaction of a
+    sample is the mean over its interval."""
     period = 2 * math.pi / (model.omega_n if model.omega_2 is None else model.omega_2)
+    period *= math.sqrt(min(1.0, float(model.rope_at(steps * model.dt)) / model.rope_length))
     return max(1, int(period / (SAMPLES_PER_PERIOD * model.dt)))
 
 

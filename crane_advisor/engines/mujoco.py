@@ -67,6 +67,19 @@ reaction, from the pad contacts' normal forces, averaged over each sample's step
 summarised by :func:`crane_advisor.slewing.summarize`, the tip-over at
 :data:`crane_advisor.slewing.TIP_TILT_DEG` of carrier tilt.
 
+Hoisting while slewing (``SlewCase.hoist_rate_m_s``, one pendulum only; built only when
+the rate is not zero): the ball joint at the tip carries a point body of 1e-6 of the load,
+and below it the load hangs on a slide joint along the rope, driven by a force motor.
+The hoist's force is solved for every step with the drive's torque, from the same linear
+response (three ``mj_forwardSkip`` evaluations: zero controls, the torque cap, one load
+weight of hoist force), so that the slide lands on ``L((k + 1) dt) - L0`` at the end of
+the step and the drive's rate law holds; where the drive's torque is clipped, the force is
+solved for again. The rope follows ``L0 + V t`` to 1e-9 relative (a test). A ``position``
+actuator or a joint equality constraint was not chosen: both are springs (a gain, or a
+``solref`` time constant) that lag a moving target by about ``V x time constant`` (1 mm on
+the lab crane at 0.06 m/s with MuJoCo's safe minimum 2 dt), and an equality's velocity
+residual is not relative to the moving target.
+
 ``mujoco`` is an optional dependency (``pip install crane-advisor[mujoco]``), imported
 only when a simulator is opened.
 """
@@ -80,8 +93,25 @@ import numpy as np
 
 from ..crane import Crane
 from ..errors import InputError
-from ..slewing import TIP_TILT_DEG, SlewCase, SlewModel, SlewResult, build_command, slew_model, summarize
-from .bullet import PAD_FRICTION, PAYLOAD_RADIUS_FRACTION, SETTLE_S, _trace, record_interval, slewing_body_inertia
+from ..slewing import (
+    TIP_TILT_DEG,
+    SlewCase,
+    SlewModel,
+    SlewResult,
+    build_command,
+    simulated_steps,
+    slew_model,
+    summarize,
+)
+from .bullet import (
+    HOIST_LINK_MASS_FRACTION,
+    PAD_FRICTION,
+    PAYLOAD_RADIUS_FRACTION,
+    SETTLE_S,
+    _trace,
+    record_interval,
+    slewing_body_inertia,
+)
 
 __all__ = ["MujocoWorld", "open_simulator", "crane_mjcf", "import_mujoco", "rest_penetration"]
 
@@ -179,6 +209,20 @@ def crane_mjcf(model: SlewModel) -> str:
             <inertial pos="0 0 {_f(-model.rigging_length)}" mass="{_f(model.payload)}"
                       diaginertia="{_v([0.4 * model.payload * payload_r**2] * 3)}"/>
           </body>"""
+    load_body = f"""
+          <inertial pos="0 0 {_f(-model.rope_length)}" mass="{_f(hanging)}"
+                    diaginertia="{_v([payload_inertia] * 3)}"/>{rigging}"""
+    hoist_motor = ""
+    if model.hoist_rate:  # the rope's direction on the ball joint, its length on a slide joint below it
+        tip_mass = HOIST_LINK_MASS_FRACTION * model.load
+        load_body = f"""
+          <inertial pos="0 0 0" mass="{_f(tip_mass)}" diaginertia="{_v([0.4 * tip_mass * load_r**2] * 3)}"/>
+          <body name="hoisted">
+            <joint name="hoist" type="slide" axis="0 0 -1" damping="0" armature="0"/>
+            <inertial pos="0 0 {_f(-model.rope_length)}" mass="{_f(hanging)}"
+                      diaginertia="{_v([payload_inertia] * 3)}"/>
+          </body>"""
+        hoist_motor = '\n    <motor name="hoist" joint="hoist" gear="1"/>'
     solref = f"{_f(CONTACT_TIME_STEPS * dt)} {_f(CONTACT_DAMPING_RATIO)}"
     solimp = f"{_f(CONTACT_IMPEDANCE)} {_f(CONTACT_IMPEDANCE)} 0.001 0.5 2"
     pads = "\n".join(
@@ -203,15 +247,13 @@ def crane_mjcf(model: SlewModel) -> str:
         <inertial pos="{_v(slew_com)}" quat="{_v((qw, qx, qy, qz))}" mass="{_f(slew_mass)}"
                   diaginertia="{_v(slew_diag)}"/>
         <body name="load" pos="{_f(model.pose.tip_r)} 0 {_f(model.pose.tip_z)}">
-          <joint name="rope" type="ball" damping="0" armature="0"/>
-          <inertial pos="0 0 {_f(-model.rope_length)}" mass="{_f(hanging)}"
-                    diaginertia="{_v([payload_inertia] * 3)}"/>{rigging}
+          <joint name="rope" type="ball" damping="0" armature="0"/>{load_body}
         </body>
       </body>
     </body>
   </worldbody>
   <actuator>
-    <motor name="drive" joint="slew" gear="1"/>
+    <motor name="drive" joint="slew" gear="1"/>{hoist_motor}
   </actuator>
 </mujoco>
 """
@@ -255,7 +297,11 @@ class MujocoWorld:
         self.model, self.data = m, d
         self.slew_q = int(m.jnt_qposadr[m.joint("slew").id])
         self.slew_v = int(m.jnt_dofadr[m.joint("slew").id])
-        self.load_body = int(m.body("load").id)
+        self.tip_body = int(m.body("load").id)  # its frame is at the boom tip
+        # the load's body, and the hoist's slide joint (-1: a fixed rope)
+        self.hoist = int(m.joint("hoist").id) if model.hoist_rate else -1
+        self.load_body = int(m.body("hoisted").id) if self.hoist >= 0 else self.tip_body
+        self.hoist_unit = model.load * model.crane.gravity  # N, the hoist force of the linear response
         # the body the wind acts on, and the rigging's joint (-1: no rigging)
         self.rigging = int(m.joint("rigging").id) if model.rigging_length is not None else -1
         self.payload_body = int(m.body("payload").id) if self.rigging >= 0 else self.load_body
@@ -274,9 +320,14 @@ class MujocoWorld:
             d.qpos[rigging_q: rigging_q + 4] = (math.cos(half), 0.0, math.sin(half), 0.0)
         mj.mj_forward(m, d)
 
-    def step(self, rate: float, torque_max: float, wind: float) -> float:
+    def step(self, rate: float, torque_max: float, wind: float, extension: float = 0.0) -> float:
         """One time step with the drive commanded to ``rate`` rad/s, its torque capped at
         ``torque_max`` N m, and ``wind`` N on the load; returns the drive torque applied.
+
+        While hoisting, the hoist's force is solved for with the drive's torque (the
+        response is linear in both) so that the slide joint ends the step at ``extension``
+        (semi-implicit Euler: its velocity becomes the step's change over dt), the drive's
+        law unchanged; the drive's torque clipped, the force is solved for again.
 
         Parameters
         ----------
@@ -286,6 +337,8 @@ class MujocoWorld:
             Drive torque limit, N m.
         wind : float
             Wind force on the payload, N, radially outward.
+        extension : float
+            While hoisting: the rope's length at the step's end less its initial length, m.
 
         Returns
         -------
@@ -298,6 +351,8 @@ class MujocoWorld:
             d.xfrc_applied[self.payload_body, 0] = wind * math.cos(angle)
             d.xfrc_applied[self.payload_body, 1] = wind * math.sin(angle)
         mj.mj_step1(m, d)
+        if self.hoist >= 0:
+            return self._step_hoisting(rate, torque_max, extension)
         v = self.slew_v
         d.ctrl[0] = 0.0
         mj.mj_forwardSkip(m, d, mj.mjtStage.mjSTAGE_VEL, 0)
@@ -310,6 +365,34 @@ class MujocoWorld:
         d.ctrl[0] = torque
         mj.mj_step2(m, d)
         return torque
+
+    def _step_hoisting(self, rate: float, torque_max: float, extension: float) -> float:
+        """The rest of :meth:`step` (after ``mj_step1``) with the hoist's slide joint: the
+        slew and slide accelerations at zero controls, at the torque cap and at one load
+        weight of hoist force (``hoist_unit``) give the 2 x 2 linear response; solved for both targets."""
+        mj, m, d = self.mj, self.model, self.data
+        dt = m.opt.timestep
+        dofs = [self.slew_v, int(m.jnt_dofadr[self.hoist])]
+        slide = int(m.jnt_qposadr[self.hoist])
+        unit = [torque_max, self.hoist_unit]
+        response = np.empty((2, 2))
+        d.ctrl[:] = 0.0
+        mj.mj_forwardSkip(m, d, mj.mjtStage.mjSTAGE_VEL, 0)
+        free = d.qacc[dofs].copy()
+        for i in range(2):
+            d.ctrl[:] = 0.0
+            d.ctrl[i] = unit[i]
+            mj.mj_forwardSkip(m, d, mj.mjtStage.mjSTAGE_VEL, 0)
+            response[:, i] = (d.qacc[dofs] - free) / unit[i]
+        wanted = np.array([(rate - d.qvel[dofs[0]]) / dt,
+                           ((extension - d.qpos[slide]) / dt - d.qvel[dofs[1]]) / dt]) - free
+        torque, force = np.linalg.solve(response, wanted)
+        if abs(torque) > torque_max:
+            torque = math.copysign(torque_max, torque)
+            force = (wanted[1] - response[1, 0] * torque) / response[1, 1]
+        d.ctrl[:] = (torque, force)
+        mj.mj_step2(m, d)
+        return float(torque)
 
     def ground_reaction(self) -> np.ndarray:
         """The ground reaction of the last step: total vertical force (N) and its moments
@@ -360,15 +443,15 @@ class MujocoWorld:
             self.step(0.0, torque_max, wind)
 
         n_command = len(command.rate)
-        n_total = n_command + int(math.ceil(model.settle_time / model.dt))
+        n_total = simulated_steps(command, model)
         rates = command.rate.tolist() + [0.0] * (n_total - n_command)
-        every = record_interval(model)
+        every = record_interval(model, n_total)
         payload = self.payload_body if self.rigging >= 0 else -1
         rec = np.empty((n_total // every + 1, 12 if payload < 0 else 15))
         tip_cos = math.cos(math.radians(TIP_TILT_DEG))
         tip_index = None
         reaction = np.zeros(3)  # sums of fz, fz x, fz y over the sample interval
-        load, sq, sv = self.load_body, self.slew_q, self.slew_v
+        load, tip, sq, sv = self.load_body, self.tip_body, self.slew_q, self.slew_v
         ramp_step = model.ramp * model.dt
         ramped = math.isfinite(ramp_step)
         n = steps = 0
@@ -377,14 +460,14 @@ class MujocoWorld:
             if ramped:  # the slew controls' ramp: the target at most ramp x dt from the current rate
                 now = float(d.qvel[sv])
                 rate = now + min(max(rate - now, -ramp_step), ramp_step)
-            applied = self.step(rate, torque_max, wind)
+            applied = self.step(rate, torque_max, wind, float(model.rope_at((k + 1) * model.dt)) - model.rope_length)
             # the ground reaction of every step, averaged over the sample interval (as PyBullet's)
             reaction += self.ground_reaction()
             steps += 1
             if (k + 1) % every and k + 1 < n_total:
                 continue
             mj.mj_kinematics(m, d)  # positions of the new state (mj_step leaves the old ones)
-            load_pos, tip_pos = d.xipos[load], d.xpos[load]
+            load_pos, tip_pos = d.xipos[load], d.xpos[tip]
             qx, qy = d.qpos[4], d.qpos[5]
             fz, fx, fy = reaction / steps
             row = (

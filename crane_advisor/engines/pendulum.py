@@ -3,9 +3,9 @@ rigging, a double one: hook block and payload).
 
 The slewing body (superstructure + boom) turns on a torque-limited speed drive that
 sees the rope's reaction torque; the load hangs from the boom tip on a massless
-rope of fixed length; the carrier stands on the ground until the ground reaction's
-centre of pressure would leave the support polygon, then rocks about that tipping
-line. Integrated at the PyBullet time step with the same drive law as
+rope, of fixed length or hoisted at a constant rate (``L(t) = L0 + V t``); the carrier
+stands on the ground until the ground reaction's centre of pressure would leave the
+support polygon, then rocks about that tipping line. Integrated at the PyBullet time step with the same drive law as
 PyBullet's VELOCITY_CONTROL motor (target velocity reached each step unless that
 needs more than ``tau_max``), so the two engines are comparable case by case.
 
@@ -19,7 +19,10 @@ Physics, per step dt:
   lambda = (m/l)(r . (g + f - q'') + |r'|^2) (rope tension, N), with f = F_w/m e_r the
   wind's acceleration (radially outward along the boom), RK4 with the tip q(t)
   following the step's constant alpha''; the constraint is re-projected after
-  each step.
+  each step. Hoisting (``SlewCase.hoist_rate_m_s``, one pendulum only): the constraint
+  is |r| = L(t), so r . r'' + |r'|^2 = L L'' + L'^2 = V^2 and lambda = (m/L)(r . (g + f
+  - q'') + |r'|^2 - V^2); the projection uses L at the step's end and sets the rope's
+  stretching rate to V. With V = 0 every added term is an exact zero: the same numbers.
 * with rigging (``hoist.rigging_length``: hook block m_h on the rope r_1 = p_1 - q,
   |r_1| = L, payload m_p on the rigging r_2 = p_2 - p_1, |r_2| = l; a Cartesian double
   spherical pendulum): m_h p_1'' = m_h g - mu_1 r_1 + mu_2 r_2 and
@@ -56,6 +59,7 @@ from ..slewing import (
     SlewResult,
     Trace,
     build_command,
+    simulated_steps,
     slew_model,
     summarize,
     swing_components,
@@ -109,7 +113,7 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
     """
     model = slew_model(crane, case)
     command = build_command(case, model)
-    n_total = len(command.rate) + int(math.ceil(model.settle_time / model.dt))
+    n_total = simulated_steps(command, model)
     rates = np.zeros(n_total)
     rates[: len(command.rate)] = command.rate
     masses, points = _rigid_parts(model)
@@ -123,7 +127,8 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
             model.load, crane.gravity, model.slew_inertia, crane.drive.max_torque_n_m, crane.polygon.normals,
             crane.polygon.offsets, masses, points, crane.tipping_inertia(), product_xz, math.radians(TIP_TILT_DEG),
             case.stop_on_tip, model.wind_force / model.load, model.ramp * model.dt,
-            pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, out,
+            pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2,
+            model.hoist_rate, out,
         )
     else:
         out = np.empty((n_total, 16))
@@ -157,7 +162,10 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
                load: float, g: float, inertia: float, tau_max: float, normals: np.ndarray, offsets: np.ndarray,
                masses: np.ndarray, points: np.ndarray, own_inertia: np.ndarray, product_xz: float,
                tip_tilt: float, stop_on_tip: bool, wind: float, ramp_step: float, rod: float,
-               cos_elevation: float, disc: float, out: np.ndarray) -> tuple[int, int]:
+               cos_elevation: float, disc: float, hoist: float, out: np.ndarray) -> tuple[int, int]:
+    """The one-pendulum run (module docstring), the rope ``rope + hoist t`` m long at ``t`` s
+    from the slew's start; ``out`` rows: time, slew angle and rate, rope vector, tilt,
+    margin, torque, ground reaction, its centre of pressure, rope tension."""
     n_total = rates.shape[0]
     alpha = alpha0
     omega = 0.0
@@ -176,15 +184,17 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
     for k in range(n_total):
         (alpha, omega, px, py, pz, vx, vy, vz, tau, acc, ca, sa, qx, qy, rx, ry, rz, wx, wy,
          wz) = _advance(alpha, omega, px, py, pz, vx, vy, vz, rates[k], dt, radius, height, rope, load, g, inertia,
-                        tau_max, wind, ramp_step)
+                        tau_max, wind, ramp_step, k * dt, hoist)
+        length = rope + hoist * ((k + 1) * dt)
 
         # ground reaction: gravity and d'Alembert forces of the rigid parts, rope at the tip
         qddx = -radius * omega * omega * ca - radius * acc * sa
         qddy = -radius * omega * omega * sa + radius * acc * ca
-        lam = load / rope * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
-                             + wx * wx + wy * wy + wz * wz)
+        lam = load / length * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
+                               + wx * wx + wy * wy + wz * wz - hoist * hoist)
         phi, phi_dot, edge, margin, weight, copx, copy = _ground_and_rock(
-            omega, acc, ca, sa, qx, qy, lam * rx / rope, lam * ry / rope, lam * rz / rope, height, rope, load, g,
+            omega, acc, ca, sa, qx, qy, lam * rx / length, lam * ry / length, lam * rz / length, height, length,
+            load, g,
             normals, offsets, masses, points, own_inertia, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot,
             edge)
 
@@ -464,13 +474,16 @@ def _project(p: np.ndarray, v: np.ndarray, anchor: np.ndarray, anchor_v: np.ndar
 @numba.njit(cache=True, inline="always")
 def _advance(alpha: float, omega: float, px: float, py: float, pz: float, vx: float, vy: float, vz: float,
              rate: float, dt: float, radius: float, height: float, rope: float, load: float, g: float,
-             inertia: float, tau_max: float, wind: float, ramp_step: float) -> tuple:
-    """One step of the drive and the load (module docstring): the drive torque from the
-    rope tension at the step start, RK4 of the load with the tip at constant acceleration,
-    then the projection back onto the rope. Returns the new slew angle and rate, load
+             inertia: float, tau_max: float, wind: float, ramp_step: float, t: float, hoist: float) -> tuple:
+    """One step of the drive and the load (module docstring) from ``t`` s after the slew's
+    start, the rope ``rope + hoist t`` m long at time t (its constraint |r|^2 = L^2 adds
+    L L'' + L'^2 = hoist^2 to the multiplier): the drive torque from the rope tension at
+    the step start, RK4 of the load with the tip at constant acceleration, then the
+    projection back onto the rope, its stretching rate set to ``hoist``. Returns the new slew angle and rate, load
     position and velocity, the torque and acceleration, and the step end's cos/sin of the
     slew angle, tip position, rope vector and the load's velocity relative to the tip."""
-    # rope tension at the step start: lambda = (m/l)(r.(g + f - q'') + |r'|^2)
+    # rope tension at the step start: lambda = (m/l)(r.(g + f - q'') + |r'|^2 - l'^2)
+    length = rope + hoist * t
     ca, sa = math.cos(alpha), math.sin(alpha)
     qx, qy = radius * ca, radius * sa
     qdx, qdy = -radius * omega * sa, radius * omega * ca
@@ -478,9 +491,9 @@ def _advance(alpha: float, omega: float, px: float, py: float, pz: float, vx: fl
     wx, wy, wz = vx - qdx, vy - qdy, vz
     # q'' for zero drive acceleration (centripetal only) gives the tension that sets tau_rope
     qddx, qddy = -radius * omega * omega * ca, -radius * omega * omega * sa
-    lam = load / rope * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
-                         + wx * wx + wy * wy + wz * wz)
-    fx, fy = lam * rx / rope, lam * ry / rope
+    lam = load / length * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
+                           + wx * wx + wy * wy + wz * wz - hoist * hoist)
+    fx, fy = lam * rx / length, lam * ry / length
     tau_rope = qx * fy - qy * fx
     target = omega + min(max(rate - omega, -ramp_step), ramp_step)  # the controls' ramp
     needed = inertia * (target - omega) / dt - tau_rope
@@ -489,16 +502,16 @@ def _advance(alpha: float, omega: float, px: float, py: float, pz: float, vx: fl
 
     # RK4 of the load over the step, tip moving with constant acc
     h = 0.5 * dt
-    a1 = _load_accel(px, py, pz, vx, vy, vz, 0.0, alpha, omega, acc, radius, height, rope, g, wind)
+    a1 = _load_accel(px, py, pz, vx, vy, vz, 0.0, alpha, omega, acc, radius, height, rope, g, wind, t, hoist)
     x2, y2, z2 = px + h * vx, py + h * vy, pz + h * vz
     u2, v2, w2 = vx + h * a1[0], vy + h * a1[1], vz + h * a1[2]
-    a2 = _load_accel(x2, y2, z2, u2, v2, w2, h, alpha, omega, acc, radius, height, rope, g, wind)
+    a2 = _load_accel(x2, y2, z2, u2, v2, w2, h, alpha, omega, acc, radius, height, rope, g, wind, t, hoist)
     x3, y3, z3 = px + h * u2, py + h * v2, pz + h * w2
     u3, v3, w3 = vx + h * a2[0], vy + h * a2[1], vz + h * a2[2]
-    a3 = _load_accel(x3, y3, z3, u3, v3, w3, h, alpha, omega, acc, radius, height, rope, g, wind)
+    a3 = _load_accel(x3, y3, z3, u3, v3, w3, h, alpha, omega, acc, radius, height, rope, g, wind, t, hoist)
     x4, y4, z4 = px + dt * u3, py + dt * v3, pz + dt * w3
     u4, v4, w4 = vx + dt * a3[0], vy + dt * a3[1], vz + dt * a3[2]
-    a4 = _load_accel(x4, y4, z4, u4, v4, w4, dt, alpha, omega, acc, radius, height, rope, g, wind)
+    a4 = _load_accel(x4, y4, z4, u4, v4, w4, dt, alpha, omega, acc, radius, height, rope, g, wind, t, hoist)
     sixth = dt / 6.0
     px += sixth * (vx + 2.0 * u2 + 2.0 * u3 + u4)
     py += sixth * (vy + 2.0 * v2 + 2.0 * v3 + v4)
@@ -509,15 +522,17 @@ def _advance(alpha: float, omega: float, px: float, py: float, pz: float, vx: fl
     alpha = alpha + omega * dt + 0.5 * acc * dt * dt
     omega = omega + acc * dt
     # project back onto the rope constraint
+    length = rope + hoist * (t + dt)
     ca, sa = math.cos(alpha), math.sin(alpha)
     qx, qy = radius * ca, radius * sa
     qdx, qdy = -radius * omega * sa, radius * omega * ca
     rx, ry, rz = px - qx, py - qy, pz - height
-    scale = rope / math.sqrt(rx * rx + ry * ry + rz * rz)
+    scale = length / math.sqrt(rx * rx + ry * ry + rz * rz)
     rx, ry, rz = rx * scale, ry * scale, rz * scale
     wx, wy, wz = vx - qdx, vy - qdy, vz
-    radial = (wx * rx + wy * ry + wz * rz) / (rope * rope)
-    wx, wy, wz = wx - radial * rx, wy - radial * ry, wz - radial * rz
+    radial = (wx * rx + wy * ry + wz * rz) / (length * length)
+    stretch = hoist / length
+    wx, wy, wz = wx - radial * rx + stretch * rx, wy - radial * ry + stretch * ry, wz - radial * rz + stretch * rz
     px, py, pz = qx + rx, qy + ry, height + rz
     vx, vy, vz = qdx + wx, qdy + wy, wz
     return alpha, omega, px, py, pz, vx, vy, vz, tau, acc, ca, sa, qx, qy, rx, ry, rz, wx, wy, wz
@@ -555,7 +570,7 @@ def step_drive_and_load(state: np.ndarray, rate: float, dt: float, radius: float
         The controls' ramp x dt, rad/s (``inf``: none).
     """
     out = _advance(state[0], state[1], state[2], state[3], state[4], state[5], state[6], state[7], rate, dt,
-                   radius, height, rope, load, g, inertia, tau_max, wind, ramp_step)
+                   radius, height, rope, load, g, inertia, tau_max, wind, ramp_step, 0.0, 0.0)
     for i in range(8):
         state[i] = out[i]
 
@@ -563,9 +578,11 @@ def step_drive_and_load(state: np.ndarray, rate: float, dt: float, radius: float
 @numba.njit(cache=True, inline="always")
 def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float, tau: float, alpha: float,
                 omega: float, acc: float, radius: float, height: float, rope: float,
-                g: float, wind: float) -> tuple[float, float, float]:
+                g: float, wind: float, t: float, hoist: float) -> tuple[float, float, float]:
     """Load acceleration (m/s^2) on the rope from a tip moving with constant slew acc,
-    with the wind's acceleration ``wind`` (m/s^2) radially outward along the boom."""
+    with the wind's acceleration ``wind`` (m/s^2) radially outward along the boom, ``tau``
+    s into a step from ``t`` s, the rope ``rope + hoist t`` m long at time t."""
+    length = rope + hoist * (t + tau)
     a = alpha + omega * tau + 0.5 * acc * tau * tau
     w = omega + acc * tau
     ca, sa = math.cos(a), math.sin(a)
@@ -576,8 +593,9 @@ def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float
     rx, ry, rz = px - qx, py - qy, pz - height
     wx, wy, wz = vx - qdx, vy - qdy, vz
     fx, fy = wind * ca, wind * sa
-    # tension per unit mass over rope length: (r.(g + f - q'') + |r'|^2) / l^2
-    k = (rx * (fx - qddx) + ry * (fy - qddy) + rz * (-g) + wx * wx + wy * wy + wz * wz) / (rope * rope)
+    # tension per unit mass over rope length: (r.(g + f - q'') + |r'|^2 - l'^2) / l^2
+    k = ((rx * (fx - qddx) + ry * (fy - qddy) + rz * (-g) + wx * wx + wy * wy + wz * wz - hoist * hoist)
+         / (length * length))
     return (fx - k * rx, fy - k * ry, -g - k * rz)
 
 

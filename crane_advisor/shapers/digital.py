@@ -8,6 +8,7 @@ vibration at the design frequency is unchanged (Murphy & Watanabe 1992).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -24,6 +25,7 @@ __all__ = [
     "convolve",
     "convolve_digital",
     "convolve_signal",
+    "convolve_varying",
     "ShaperFilter",
     "describe",
     "MIN_SAMPLE_RATE_HZ",
@@ -407,6 +409,50 @@ def convolve_signal(shaper: DigitalShaper, signal: Any) -> np.ndarray:
         if s < n:
             y[s:] += a * x[: n - s]
     return y
+
+
+def convolve_varying(shapers: Sequence[DigitalShaper], signal: Any) -> np.ndarray:
+    """Causal convolution with a time-varying shaper: y[k] = sum_i a_i(k) x[k - s_i(k)],
+    the impulses of output sample k those of ``shapers[k]`` (a shaper re-designed sample by
+    sample, e.g. on a hoisted rope's length at that sample's time).
+
+    Parameters
+    ----------
+    shapers : sequence of DigitalShaper
+        One per output sample, all on the signal's grid.
+    signal : array_like
+        x[k], any unit, as long as ``shapers``.
+
+    Returns
+    -------
+    numpy.ndarray
+        y[k], the unit of ``signal``; with one shaper repeated, :func:`convolve_signal`'s.
+
+    Raises
+    ------
+    InputError
+        If ``shapers`` and ``signal`` differ in length.
+
+    Examples
+    --------
+    >>> from .analysis import Shaper
+    >>> zv = Shaper("zv", [0.5, 0.5], [0.0, 0.2], math.pi / 0.2)
+    >>> short, long_ = (DigitalShaper(zv, 0.1, [0, n], [0.5, 0.5]) for n in (1, 2))
+    >>> convolve_varying([short, short, long_, long_], [1.0, 2.0, 3.0, 4.0]).tolist()
+    [0.5, 1.5, 2.0, 3.0]
+    """
+    x = np.asarray(signal, dtype=float).reshape(-1)
+    if len(shapers) != x.size:
+        raise InputError(f"convolve_varying: {len(shapers)} shapers for a signal of {x.size} samples")
+    width = max((sh.samples.size for sh in shapers), default=0)
+    delays = np.zeros((x.size, width), dtype=np.int64)
+    amplitudes = np.zeros((x.size, width))
+    for k, sh in enumerate(shapers):
+        delays[k, : sh.samples.size] = sh.samples
+        amplitudes[k, : sh.amplitudes.size] = sh.amplitudes
+    source = np.arange(x.size)[:, None] - delays
+    inside = source >= 0
+    return np.asarray(np.sum(np.where(inside, amplitudes * x[np.where(inside, source, 0)], 0.0), axis=1))
 
 
 class ShaperFilter:
