@@ -15,7 +15,7 @@ from crane_advisor.errors import InputError
 from crane_advisor.lift import keeps_reserve
 from crane_advisor.slewing import SlewCase
 
-from .conftest import LAB
+from .conftest import ENGINES, LAB
 
 CRANE = Crane.from_spec(load_spec(LAB))
 RATED_07 = chart_cell(CRANE, 0.9144, 0.7).rated_load_kg
@@ -35,7 +35,7 @@ def test_the_borderline_paper_case_is_refined_to_the_fine_step_answer():
     assert refined.lift_off_time_s is not None  # a side lifted: the margin is at its threshold
 
 
-@pytest.mark.parametrize("engine", [Engine.PYBULLET, Engine.PENDULUM], ids=lambda e: e.value)
+@pytest.mark.parametrize("engine", ENGINES)
 def test_refined_verdicts_are_stable_under_halving_the_step(engine):
     """On lab-crane slews around the tipping speeds (rated loads, 0.75-1.5 x the drive max,
     unshaped and shaped), the tip-over and lift-off verdicts at the default step and at half
