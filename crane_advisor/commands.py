@@ -33,6 +33,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "CommandKind",
+    "ShaperRope",
     "SlewCommand",
     "shaped_rate_reference",
     "shaped_command",
@@ -68,6 +69,18 @@ class CommandKind(StrEnum):
     UNSHAPED = "unshaped"
     SHAPED = "shaped"
     PROFILE = "profile"
+
+
+class ShaperRope(StrEnum):
+    """The rope length a shaped command's shaper is designed on while hoisting: the
+    ``fixed`` initial rope, or ``adaptive``, re-designed at every sample's rope length.
+
+    >>> ShaperRope("fixed") is ShaperRope.FIXED
+    True
+    """
+
+    FIXED = "fixed"
+    ADAPTIVE = "adaptive"
 
 
 @dataclass(frozen=True, eq=False)

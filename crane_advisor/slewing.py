@@ -16,12 +16,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from enum import StrEnum
 from typing import Any
 
 import numpy as np
 
-from .commands import CommandKind, SlewCommand, command_from_profile, shaped_command, unshaped_command
+from .commands import CommandKind, ShaperRope, SlewCommand, command_from_profile, shaped_command, unshaped_command
 from .crane import GROUND_CLEARANCE, Crane, clears_ground
 from .errors import InputError, SimulationError
 from .geometry import BoomPose
@@ -72,18 +71,6 @@ FOLLOW_FRACTION = 0.98
 LIFT_OFF_M = 1e-4
 #: Shortest rope hoisting may reach, as a fraction of the initial rope (``--hoist-rate``).
 MIN_ROPE_FRACTION = 0.1
-
-
-class ShaperRope(StrEnum):
-    """The rope length a shaped command's shaper is designed on while hoisting: the
-    ``fixed`` initial rope, or ``adaptive``, re-designed at every sample's rope length.
-
-    >>> ShaperRope("fixed") is ShaperRope.FIXED
-    True
-    """
-
-    FIXED = "fixed"
-    ADAPTIVE = "adaptive"
 
 
 def _default_shaper_params() -> tuple[tuple[str, float], ...]:

@@ -43,6 +43,18 @@ MUTS = [
   'return _SOURCES[self.structural_source or "turntable"]', "return Limit.TURNTABLE"),
  ("chart letter: stability marked H", "crane_advisor/chart.py", "            return Limit.STABILITY\n",
   "            return Limit.HOIST\n"),
+ ("lift advice ignores the reserve", "crane_advisor/lift.py", "and result.min_stability_margin >= reserve)",
+  "and True)"),
+ ("no refinement near a threshold", "crane_advisor/engines/__init__.py",
+  "    if not near_threshold(result, thresholds):", "    if True:"),
+ ("wind lean inward", "crane_advisor/slewing.py", "return math.atan2(self.wind_force, self.load * self.crane",
+  "return -math.atan2(self.wind_force, self.load * self.crane"),
+ ("rocking without the rope's pivot", "crane_advisor/engines/pendulum.py",
+  "lever -= Fz * height * (1.0 - height / rope)", "lever -= Fz * height"),
+ ("permissible wind not capped", "crane_advisor/wind.py", "return chart_wind_m_s * min(1.0, math.sqrt(ratio))",
+  "return chart_wind_m_s * math.sqrt(ratio)"),
+ ("ramp ignored by the reduced-order drive", "crane_advisor/engines/pendulum.py",
+  "target = omega + min(max(rate - omega, -ramp_step), ramp_step)", "target = rate"),
 ]
 IGNORE = shutil.ignore_patterns(".venv", ".git", "__pycache__", "*.egg-info", ".mypy_cache", ".ruff_cache",
                                 ".pytest_cache")

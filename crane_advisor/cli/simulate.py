@@ -7,9 +7,8 @@ from typing import Annotated
 
 import typer
 
-from ..commands import CommandKind
+from ..commands import CommandKind, ShaperRope
 from ..engines import Engine
-from ..slewing import ShaperRope
 from .options import (
     ConfigOpt,
     DlOpt,
