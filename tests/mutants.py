@@ -54,7 +54,11 @@ MUTS = [
  ("permissible wind not capped", "crane_advisor/wind.py", "return chart_wind_m_s * min(1.0, math.sqrt(ratio))",
   "return chart_wind_m_s * math.sqrt(ratio)"),
  ("ramp ignored by the reduced-order drive", "crane_advisor/engines/pendulum.py",
-  "target = omega + min(max(rate - omega, -ramp_step), ramp_step)", "target = rate"),
+  "    tau_rope = qx * fy - qy * fx\n    target = omega + min(max(rate - omega, -ramp_step), ramp_step)",
+  "    tau_rope = qx * fy - qy * fx\n    target = rate"),
+ ("ramp ignored by the reduced-order drive, rigged load", "crane_advisor/engines/pendulum.py",
+  "    tau_rope = qx * mu1 * (y[1] - qy) - qy * mu1 * (y[0] - qx)\n    target = omega + min(",
+  "    tau_rope = qx * mu1 * (y[1] - qy) - qy * mu1 * (y[0] - qx)\n    target = rate + 0 * min("),
 ]
 IGNORE = shutil.ignore_patterns(".venv", ".git", "__pycache__", "*.egg-info", ".mypy_cache", ".ruff_cache",
                                 ".pytest_cache")

@@ -75,3 +75,18 @@ def test_a_ramp_is_a_checked_spec_field(cli, lab_data, write_spec):
     assert code == 2 and "slew.acceleration" in err
     without = Crane.from_spec(parse_spec(spec_data(LAB)))
     assert LAB_RAMP.digest != without.digest  # a ramp changes the crane, and its cache keys
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_a_rigged_load_is_ramped_too(engine):
+    """The double pendulum (hook block and payload) goes through the same drive law. Its
+    samples come every 2-3 steps (64 per mode-2 period), so PyBullet's 0.02 deg/s landing
+    error is up to 0.02 / (2 x 1/240) = 2.4 deg/s^2 of a sample's acceleration: 10 % of this
+    ramp for PyBullet, the other engines as above."""
+    over = 0.1 if engine is Engine.PYBULLET else OVER[engine]
+    data = spec_data(LAB)
+    data["slew"]["acceleration"] = "40 deg/s^2"
+    data["hoist"].update(rope_length=0.35, rigging_length=0.2, hook_mass=0.3)
+    crane = Crane.from_spec(parse_spec(data))
+    result = simulate(crane, SlewCase(0.9144, 0.5, 0.5, 30.1), engine)
+    assert 0.97 * 40.0 <= result.peak_slew_acceleration_deg_s2 <= 40.0 * (1 + over)

@@ -87,7 +87,7 @@ class _Coarse:
         return replace(self.result)
 
 
-def test_a_verdict_that_cannot_be_refined_is_unresolved_and_never_safe():
+def test_a_verdict_that_cannot_be_refined_is_unresolved_and_neveris_safe():
     near = replace(simulate(CRANE, SlewCase(0.9144, 0.7, 0.3, 5.0), Engine.PENDULUM, refine=False),
                    min_stability_margin=0.05)
     engine = _Coarse(near)
@@ -96,7 +96,7 @@ def test_a_verdict_that_cannot_be_refined_is_unresolved_and_never_safe():
     assert result.unresolved and not result.refined
     assert not keeps_reserve(result, 0.0)
     from crane_advisor.envelope.cache import SimRecord
-    from crane_advisor.envelope.runner import _safe
+    from crane_advisor.envelope.work import is_safe
 
-    assert not _safe(SimRecord.model_validate(result.to_dict()))
-    assert _safe(SimRecord.model_validate(replace(result, unresolved=False).to_dict()))
+    assert not is_safe(SimRecord.model_validate(result.to_dict()))
+    assert is_safe(SimRecord.model_validate(replace(result, unresolved=False).to_dict()))

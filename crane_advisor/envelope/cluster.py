@@ -50,8 +50,8 @@ from ..errors import InputError
 from ..slewing import SlewCase
 from ..spec import CraneSpec
 from .cache import ResultCache, SimRecord, case_key, code_version
-from .runner import _Counter, _lookup, _scan, _Task
 from .settings import EnvelopeSettings
+from .work import Counter, Task, lookup, run_scan
 
 if TYPE_CHECKING:
     from distributed import Client, Future
@@ -99,7 +99,7 @@ class _Job:
     """One scan sent to a worker: what to run, on which crane, and what is known."""
 
     ident: int
-    task: _Task
+    task: Task
     settings: EnvelopeSettings
     spec_json: str
     config: str | None
@@ -114,8 +114,8 @@ class _NotCachedError(Exception):
     """A slew the cache does not have: the scan goes to the cluster."""
 
 
-def run_on_cluster(scheduler: str, jobs: int, tasks: list[_Task], cranes: list[Crane],
-                   settings: list[EnvelopeSettings], cache_dir: Path | None, memo: bool, counter: _Counter,
+def run_on_cluster(scheduler: str, jobs: int, tasks: list[Task], cranes: list[Crane],
+                   settings: list[EnvelopeSettings], cache_dir: Path | None, memo: bool, counter: Counter,
                    results: dict) -> None:
     """Run ``tasks`` (scans of ``cranes`` with their ``settings``) on the cluster, the
     cache at ``cache_dir`` (None: none) read and written here; each scan's outcome goes
@@ -128,7 +128,7 @@ def run_on_cluster(scheduler: str, jobs: int, tasks: list[_Task], cranes: list[C
         address of a dask.distributed scheduler.
     jobs : int
         Workers of a local cluster.
-    tasks : list of _Task
+    tasks : list of Task
         The scans.
     cranes : list of Crane
         The cranes the tasks' ``sweep`` numbers refer to.
@@ -138,7 +138,7 @@ def run_on_cluster(scheduler: str, jobs: int, tasks: list[_Task], cranes: list[C
         The prepared cache folder (None: no cache).
     memo : bool
         Reuse a slew repeated within a scan.
-    counter : _Counter
+    counter : Counter
         Told of every slew and every finished scan.
     results : dict
         Filled with each task's outcome, by its key.
@@ -172,8 +172,8 @@ def run_on_cluster(scheduler: str, jobs: int, tasks: list[_Task], cranes: list[C
         cache.close()
 
 
-def _replay(task: _Task, crane: Crane, settings: EnvelopeSettings, version: str, cache: ResultCache, memo: bool,
-            counter: _Counter, topic: str, ident: int) -> _Job | dict[str, Any]:
+def _replay(task: Task, crane: Crane, settings: EnvelopeSettings, version: str, cache: ResultCache, memo: bool,
+            counter: Counter, topic: str, ident: int) -> _Job | dict[str, Any]:
     """The task's outcome if the cache holds all of its slews, else the job to send
     (with the records of the scan's slews up to the first the cache lacks)."""
     known: dict[str, SimRecord] = {}
@@ -185,14 +185,14 @@ def _replay(task: _Task, crane: Crane, settings: EnvelopeSettings, version: str,
 
     def simulate(case: SlewCase) -> SimRecord:
         key = case_key(crane.digest, settings.engine.value, version, case.key())
-        record, source = _lookup(key, seen, cache.get, miss)
+        record, source = lookup(key, seen, cache.get, miss)
         known[key] = record
         counted[0] += 1
         counter.put((source, task.sweep))
         return record
 
     try:
-        return _scan(task, settings, crane.drive.max_speed_deg_s, simulate)
+        return run_scan(task, settings, crane.drive.max_speed_deg_s, simulate)
     except _NotCachedError:
         return _Job(ident=ident, task=task, settings=settings, spec_json=crane.spec.model_dump_json(),
                     config=crane.configuration_name, version=version, known=known, skip=counted[0], memo=memo,
@@ -231,7 +231,7 @@ class _Sweep:
     """The client's side of the jobs: sends them, receives each slew and each result
     (in this thread: the cache's connection is this thread's), and counts them."""
 
-    def __init__(self, client: "Client", jobs: list[_Job], cache: ResultCache, counter: _Counter,
+    def __init__(self, client: "Client", jobs: list[_Job], cache: ResultCache, counter: Counter,
                  results: dict) -> None:
         self.client, self.jobs, self.cache, self.counter, self.results = client, jobs, cache, counter, results
         self.received = [job.skip for job in jobs]  # slews of each scan the client has, in scan order
@@ -355,7 +355,7 @@ def _run_job(job: _Job) -> tuple[dict[str, Any], list[list]]:
             known[key] = SimRecord.model_validate(run_refined(_simulator(engine), crane, case).to_dict())
             return known[key]
 
-        record, source = _lookup(key, memo, known.get, run)
+        record, source = lookup(key, memo, known.get, run)
         seq, done[0] = done[0], done[0] + 1
         if seq >= job.skip:
             slew = [job.ident, seq, source, key, record.model_dump_json() if source == "run" else None]
@@ -363,5 +363,5 @@ def _run_job(job: _Job) -> tuple[dict[str, Any], list[list]]:
             slews.append(slew)
         return record
 
-    out = _scan(job.task, job.settings, crane.drive.max_speed_deg_s, simulate)
+    out = run_scan(job.task, job.settings, crane.drive.max_speed_deg_s, simulate)
     return out, slews

@@ -17,12 +17,10 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
-import queue
 import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import dataclass
 from multiprocessing.managers import SyncManager
 from pathlib import Path
 from typing import Any
@@ -35,9 +33,10 @@ from ..errors import InputError
 from ..processes import die_with_parent
 from ..slewing import SlewCase, slew_model
 from ..spec import CraneSpec
-from .cache import ResultCache, SimRecord, _python_warning, case_key, code_version
-from .scan import round_speed, scan_budget, scan_max_safe_speed
-from .settings import Envelope, EnvelopeRow, EnvelopeSettings, FailurePoint, NotSimulated, ScanResult
+from .cache import ResultCache, SimRecord, case_key, code_version
+from .scan import scan_budget
+from .settings import Envelope, EnvelopeRow, EnvelopeSettings, NotSimulated
+from .work import Counter, Task, lookup, run_scan
 
 __all__ = ["plan_cells", "compute_envelope", "compute_envelopes"]
 
@@ -97,22 +96,6 @@ def plan_cells(crane: Crane, settings: EnvelopeSettings) -> list[EnvelopeRow]:
 # --- workers ----------------------------------------------------------------------------
 
 
-def _lookup(key: str, memo: dict[str, SimRecord] | None, get: Callable[[str], SimRecord | None],
-           compute: Callable[[], SimRecord]) -> tuple[SimRecord, str]:
-    """The record of ``key`` and where it came from: this run's ``memo`` (``"repeat"``),
-    else ``get`` (``"cached"``), else ``compute`` (``"run"``, which stores it); it then
-    joins the memo (None: no memo)."""
-    record = None if memo is None else memo.get(key)
-    source = "repeat"
-    if record is None:
-        record, source = get(key), "cached"
-    if record is None:
-        record, source = compute(), "run"
-    if memo is not None:
-        memo[key] = record
-    return record, source
-
-
 class _Worker:
     """One process's simulator, cache connection and memo of this run's results, for one
     crane (the ``sweep``-th of the run) and engine."""
@@ -140,7 +123,7 @@ class _Worker:
             self.cache.put(key, record)
             return record
 
-        record, source = _lookup(key, self.memo, self.cache.get, run)
+        record, source = lookup(key, self.memo, self.cache.get, run)
         if self.messages is not None:
             self.messages.put((source, self.sweep))
         return record
@@ -167,66 +150,9 @@ def _pool_init(parent: int, *args: Any) -> None:
     _worker_init(*args)
 
 
-def _safe(record: SimRecord) -> bool:
-    """The envelope's verdict: a slew is safe when the crane did not tip and the slew
-    reached its target (one that stopped short did not finish, and is never safe), with a
-    verdict that does not depend on the time step (an unresolved one is never safe)."""
-    return not record.tipped and record.reached_target and not record.unresolved
-
-
-@dataclass(frozen=True)
-class _Task:
-    sweep: int  # which crane of the run
-    index: int  # which of its planned rows
-    plan: EnvelopeRow
-    command: CommandKind  # UNSHAPED (with the failure map) or SHAPED
-
-    @property
-    def key(self) -> tuple[int, int, CommandKind]:
-        return self.sweep, self.index, self.command
-
-
-def _scan(task: _Task, settings: EnvelopeSettings, max_speed: float,
-              simulate: Callable[[SlewCase], SimRecord]) -> dict[str, Any]:
-    """One task's work, in order: the failure map (unshaped only), then the scan, each
-    slew's record from ``simulate``; ``max_speed`` is the crane's drive max, deg/s.
-    Returns the failure map, the :class:`ScanResult` and the simulations asked for."""
-    plan = task.plan
-    assert plan.load_kg is not None
-    base = SlewCase(plan.boom_length_m, plan.radius_m, plan.load_kg, max_speed, command=task.command,
-                    shaper=settings.shaper, shaper_params=settings.shaper_params, start_deg=settings.start_deg,
-                    end_deg=settings.end_deg)
-    out: dict[str, Any] = {"sims": 0}
-
-    def run(speed: float) -> SimRecord:
-        out["sims"] += 1
-        return simulate(base.with_(speed_deg_s=speed))
-
-    if task.command is CommandKind.UNSHAPED:
-        failure_map = {}
-        for fraction in settings.speed_fractions:
-            speed = round_speed(fraction * max_speed)
-            record = run(speed)
-            failure_map[f"{fraction:g}"] = FailurePoint(
-                speed_deg_s=speed, tipped=record.tipped, min_stability_margin=record.min_stability_margin)
-        out["failure_map"] = failure_map
-    unshaped = task.command is CommandKind.UNSHAPED
-    mapped = [round_speed(f * max_speed) for f in settings.speed_fractions] if unshaped else []
-    speed, at_speed, limited = scan_max_safe_speed(run, _safe, max_speed, settings, also=mapped)
-    out["scan"] = ScanResult(
-        max_safe_speed_deg_s=speed,
-        scan_limited=limited,
-        peak_swing_deg=None if at_speed is None else at_speed.peak_swing_deg,
-        completion_time_s=None if at_speed is None else at_speed.completion_time_s,
-        residual_swing_deg=None if at_speed is None else at_speed.residual_swing_deg,
-        min_stability_margin=None if at_speed is None else at_speed.min_stability_margin,
-    )
-    return out
-
-
-def _run_task(task: _Task, settings: EnvelopeSettings) -> tuple[tuple[int, int, CommandKind], dict[str, Any]]:
+def _run_task(task: Task, settings: EnvelopeSettings) -> tuple[tuple[int, int, CommandKind], dict[str, Any]]:
     worker = _WORKER[task.sweep]
-    return task.key, _scan(task, settings, worker.crane.drive.max_speed_deg_s, worker.simulate)
+    return task.key, run_scan(task, settings, worker.crane.drive.max_speed_deg_s, worker.simulate)
 
 
 # --- the sweep --------------------------------------------------------------------------
@@ -325,10 +251,10 @@ def compute_envelopes(
         raise InputError(f"jobs: must be at least 1, got {jobs}")
     plans = [plan_cells(crane, s) for crane, s in zip(cranes, settings)]
     commands = (CommandKind.SHAPED, CommandKind.UNSHAPED)
-    tasks = [_Task(n, i, p, c) for n, rows in enumerate(plans) for i, p in enumerate(rows) if p.load_kg is not None
+    tasks = [Task(n, i, p, c) for n, rows in enumerate(plans) for i, p in enumerate(rows) if p.load_kg is not None
              for c in commands]
     budget = sum(scan_budget(settings[t.sweep], t.command is CommandKind.UNSHAPED) for t in tasks)
-    counter = _Counter(budget, len(sweeps), progress, warn)
+    counter = Counter(budget, len(sweeps), progress, warn)
     usable = ResultCache(cache_dir, warn=counter.warning).prepare()  # None: no cache, reported
     results: dict[tuple[int, int, CommandKind], dict[str, Any]] = {}
     if scheduler is not None:
@@ -361,8 +287,8 @@ def compute_envelopes(
     return envelopes
 
 
-def _run_parallel(tasks: list[_Task], settings: list[EnvelopeSettings], jobs: int, args: tuple, memo: bool,
-                  counter: "_Counter", results: dict) -> None:
+def _run_parallel(tasks: list[Task], settings: list[EnvelopeSettings], jobs: int, args: tuple, memo: bool,
+                  counter: "Counter", results: dict) -> None:
     context = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
     # a manager's queue, not a multiprocessing.Queue: a worker killed while writing to a
     # shared pipe would leave its lock held and block every other worker for good
@@ -394,63 +320,6 @@ def _run_parallel(tasks: list[_Task], settings: list[EnvelopeSettings], jobs: in
         messages.put(None)
         listener.join(timeout=5)
         manager.shutdown()
-
-
-class _Counter:
-    """Counts finished simulations (from workers' messages) per sweep, reports progress,
-    and passes on each distinct cache warning once."""
-
-    def __init__(self, total: int, sweeps: int, progress: Callable[[int, int], None] | None,
-                 warn: Callable[[str], None] | None = None) -> None:
-        self.total = total
-        self.done = 0
-        self.skipped = 0  # budget of the scans that ended before using it all
-        self.counts = [{"run": 0, "cached": 0, "repeat": 0} for _ in range(sweeps)]
-        self.progress = progress
-        self.warn = warn or _python_warning
-        self.warned: list[str] = []
-        self._lock = threading.Lock()
-
-    def warning(self, text: str) -> None:
-        """Report ``text`` unless this run already did (every worker may hit the same problem)."""
-        with self._lock:
-            if text in self.warned:
-                return
-            self.warned.append(text)
-        self.warn(text)
-
-    def put(self, message: tuple[str, Any]) -> None:
-        """Count one simulation, ``(source, sweep)``, or pass on a ``("warning", text)``
-        (in-process runs use the counter as the queue)."""
-        if message[0] == "warning":
-            self.warning(message[1])
-            return
-        source, sweep = message
-        with self._lock:
-            self.done += 1
-            self.counts[sweep][source] += 1
-            self._report()
-
-    def listen(self, messages: Any) -> None:
-        """Count the workers' messages until a None arrives."""
-        while True:
-            try:
-                message = messages.get(timeout=0.2)
-            except queue.Empty:
-                continue
-            if message is None:
-                return
-            self.put(message)
-
-    def task_done(self, task: _Task, out: dict, settings: EnvelopeSettings) -> None:
-        """A scan ended: its unused share of the budget counts as done."""
-        with self._lock:
-            self.skipped += max(0, scan_budget(settings, task.command is CommandKind.UNSHAPED) - out["sims"])
-            self._report()
-
-    def _report(self) -> None:
-        if self.progress is not None:
-            self.progress(min(self.done + self.skipped, self.total), self.total)
 
 
 def _row(plan: EnvelopeRow, unshaped: dict | None, shaped: dict | None) -> EnvelopeRow:
