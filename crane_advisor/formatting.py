@@ -20,7 +20,7 @@ if TYPE_CHECKING:
 __all__ = [
     "Units", "UnitSystem", "fmt_mass", "fmt_length", "fmt_force", "fmt_speed", "fmt_rpm", "fmt_number", "fmt_angle",
     "fmt_fixed", "fmt_seconds", "fmt_percent", "fmt_speed_rpm", "fmt_chart_cell", "fmt_moment", "fmt_acceleration",
-    "round_to_step",
+    "fmt_reaction", "round_to_step",
 ]
 
 #: Load-chart rounding of imperial lengths: (below this many ft, step in ft); 1 ft above.
@@ -171,6 +171,18 @@ def fmt_length(m: float | None, units: UnitSystem, rounding: str = "nearest") ->
     ('1.8 ft', '1.9 ft', '2 ft')
     """
     return "-" if m is None else f"{units.length_text(m, rounding)} {units.length_unit}"
+
+
+def fmt_reaction(n: float | None, units: UnitSystem) -> str:
+    """A ground or pad reaction ``n`` (N) in ``units``, 3 significant digits: N below
+    10 kN, else kN (SI); lbf (imperial).
+
+    >>> fmt_reaction(27.04, UnitSystem("si")), fmt_reaction(152_300.0, UnitSystem("si"))
+    ('27.0 N', '152 kN')
+    """
+    if n is not None and units.name == Units.SI.value and abs(n) < 1e4:
+        return fmt_number(n, "N")
+    return fmt_force(n, units)
 
 
 def fmt_moment(n_m: float | None, units: UnitSystem) -> str:

@@ -145,9 +145,9 @@ def _check(crane: "Crane", request: "LiftRequest") -> "Lift":
 def _print_lift(result: "Lift", u: "UnitSystem") -> None:
     from rich.table import Table
 
-    from ..formatting import fmt_angle, fmt_fixed, fmt_length, fmt_mass, fmt_seconds
+    from ..formatting import fmt_angle, fmt_fixed, fmt_length, fmt_mass, fmt_reaction, fmt_seconds
     from ..ground import fmt_area, fmt_pressure
-    from ..report.lift_pages import band_text, force_text, speed_text
+    from ..report.lift_pages import band_text, speed_text
 
     out = console()
     r = result.request
@@ -174,7 +174,7 @@ def _print_lift(result: "Lift", u: "UnitSystem") -> None:
     allowed = math.floor(10 * w.permissible_m_s + 1e-9) / 10
     static.add_row("wind", f"{'still air' if w.speed_m_s is None else f'{w.speed_m_s:g} m/s'}; permitted for this"
                    f" load {allowed:.1f} m/s (chart {w.chart_wind_speed_m_s:g} m/s); force on the load"
-                   f" {force_text(w.force_n, u)}")
+                   f" {fmt_reaction(w.force_n, u)}")
     if result.needed_mat_area_m2 is not None:
         static.add_row("mat area needed", f"{fmt_area(result.needed_mat_area_m2, u)} per pad")
     out.print(static)
@@ -185,7 +185,7 @@ def _print_lift(result: "Lift", u: "UnitSystem") -> None:
                 "ground"):
         pads.add_column(col, justify="right")
     for i, p in enumerate(result.pads, 1):
-        pads.add_row(str(i), f"{u.length(p.x_m):.2f}", f"{u.length(p.y_m):.2f}", force_text(p.reaction_n, u),
+        pads.add_row(str(i), f"{u.length(p.x_m):.2f}", f"{u.length(p.y_m):.2f}", fmt_reaction(p.reaction_n, u),
                      fmt_angle(p.slew_angle_deg, 0), fmt_pressure(p.pressure_pa, u),
                      "-" if p.ok is None else ("ok" if p.ok else "TOO HIGH"))
     out.print(pads)

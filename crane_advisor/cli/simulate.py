@@ -158,10 +158,10 @@ def simulate(
 def _metrics(tip_tilt_deg: float, double: bool, hoisting: bool) -> list:
     """The table's rows (field, label, format); with ``double`` (rigging) the payload's swing
     too, with ``hoisting`` the rope's length at the start and the end."""
-    from ..formatting import fmt_fixed, fmt_number
+    from ..formatting import UnitSystem, fmt_fixed, fmt_number, fmt_reaction
 
     def force(newtons: float) -> str:
-        return fmt_number(newtons, "N") if newtons < 1e4 else fmt_number(newtons / 1e3, "kN")
+        return fmt_reaction(newtons, UnitSystem())
 
     payload = [
         ("peak_payload_swing_deg", "peak payload swing (rigging from vertical)", lambda v: f"{v:.2f} deg"),

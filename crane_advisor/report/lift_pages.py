@@ -25,17 +25,16 @@ from ..formatting import (
     UnitSystem,
     fmt_angle,
     fmt_fixed,
-    fmt_force,
     fmt_length,
     fmt_mass,
-    fmt_number,
+    fmt_reaction,
     fmt_seconds,
 )
 from ..ground import fmt_area, fmt_pressure
 from ..lift import Lift, SpeedLimits
 from ..units import rpm_from_deg_s
 
-__all__ = ["render_card", "render_plan", "card_lines", "speed_text", "force_text", "band_text"]
+__all__ = ["render_card", "render_plan", "card_lines", "speed_text", "band_text"]
 
 FONT, BOLD = "Helvetica", "Helvetica-Bold"
 GREEN, RED, AMBER = colors.HexColor("#1a7f37"), colors.HexColor("#c62828"), colors.HexColor("#b26a00")
@@ -63,30 +62,6 @@ def speed_text(deg_s: float) -> str:
     down = math.floor(deg_s * 10 + 1e-9) / 10
     rpm = math.floor(rpm_from_deg_s(deg_s) * 100 + 1e-9) / 100
     return f"{down:.1f} deg/s, {rpm:.2f} rpm"
-
-
-def force_text(n: float, units: UnitSystem) -> str:
-    """A force: N below 10 kN, else kN (SI); lbf (imperial); 3 significant digits.
-
-    Parameters
-    ----------
-    n : float
-        N.
-    units : UnitSystem
-        Display units.
-
-    Returns
-    -------
-    str
-
-    Examples
-    --------
-    >>> force_text(27.04, UnitSystem("si")), force_text(152_300.0, UnitSystem("si"))
-    ('27.0 N', '152 kN')
-    """
-    if units.name == Units.SI.value and abs(n) < 1e4:
-        return fmt_number(n, "N")
-    return fmt_force(n, units)
 
 
 def band_text(band: tuple[float, float], units: UnitSystem) -> str:
@@ -411,8 +386,8 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
     pad_rows = [["pad", f"x, y ({u.length_unit})", "largest reaction", "at slew angle", "smallest", "under mat",
                  "ground"]]
     for i, pad in enumerate(lift.pads, 1):
-        pad_rows.append([str(i), f"{u.length(pad.x_m):.2f}, {u.length(pad.y_m):.2f}", force_text(pad.reaction_n, u),
-                         fmt_angle(pad.slew_angle_deg, 0), force_text(pad.min_reaction_n, u),
+        pad_rows.append([str(i), f"{u.length(pad.x_m):.2f}, {u.length(pad.y_m):.2f}", fmt_reaction(pad.reaction_n, u),
+                         fmt_angle(pad.slew_angle_deg, 0), fmt_reaction(pad.min_reaction_n, u),
                          fmt_pressure(pad.pressure_pa, u),
                          "-" if pad.ok is None else ("ok" if pad.ok else "TOO HIGH")])
     story.append(_table(pad_rows, [30, 80, 85, 70, 70, 80, full - 415], st))
@@ -436,7 +411,7 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
          + (" (the chart's 1.2 m^2/t assumed)" if w.area_assumed else "")],
         ["permissible wind for this load", f"{_wind_text(w.permissible_m_s, u)} = chart {w.chart_wind_speed_m_s:g} m/s"
          " x sqrt(1.2 m^2/t x gross load / wind area), at most the chart's"],
-        ["force on the load", f"{force_text(w.force_n, u)} (1/2 rho v^2 c_w A, EN 13000's air density), in the"
+        ["force on the load", f"{fmt_reaction(w.force_n, u)} (1/2 rho v^2 c_w A, EN 13000's air density), in the"
          " checks above and below, radially outward"],
         ["verdict", "-" if w.ok is None else ("ok" if w.ok else "ABOVE the permissible wind")],
     ]
