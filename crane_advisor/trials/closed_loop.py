@@ -78,6 +78,7 @@ class BulletPlant:
         self.world = world
         self.model = model
         world.start(model, math.radians(start_deg))
+        self._seen = world.observe()  # read once per step: the tilt check and state() share it
         self.time_s = 0.0
         self.steps = 0
         self.tipped = False
@@ -88,13 +89,14 @@ class BulletPlant:
         self.world.step(rate)
         self.steps += 1
         self.time_s = self.steps * self.model.dt
-        qx, qy = self.world.observe()[4]
+        self._seen = self.world.observe()
+        qx, qy = self._seen[4]
         if 1.0 - 2.0 * (qx * qx + qy * qy) < self._tip_cos:
             self.tipped = True
 
     def state(self) -> tuple[float, float, tuple[float, float, float]]:
         """Slew angle (rad), slew rate (rad/s) and rope vector tip -> load (m)."""
-        angle, speed, _, rope, _ = self.world.observe()
+        angle, speed, _, rope, _ = self._seen
         return angle, speed, rope
 
 
