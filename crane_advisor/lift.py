@@ -42,7 +42,7 @@ from .envelope.scan import round_speed, scan_budget, scan_max_safe_speed
 from .errors import InputError
 from .formatting import UnitSystem, fmt_length, fmt_mass
 from .ground import Mat, Soil, fmt_area, fmt_pressure, needed_mat_area
-from .shapers import Band, Shaper, ShaperType, default_params, design
+from .shapers import Band, Shaper, ShaperType, default_param_items, design
 from .slewing import SlewCase, SlewResult
 from .stability import pad_reactions
 from .swing import double_pendulum_frequencies, double_pendulum_rope_length, natural_frequency
@@ -122,8 +122,7 @@ class LiftRequest:
     reserve: float = DEFAULT_RESERVE
     engine: Engine = Engine.PYBULLET
     shaper: ShaperType = ShaperType.MUMZV
-    shaper_params: tuple[tuple[str, float], ...] = field(
-        default_factory=lambda: tuple(default_params(ShaperType.MUMZV).items()))
+    shaper_params: tuple[tuple[str, float], ...] = field(default_factory=default_param_items)
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.load_kg) and self.load_kg > 0):

@@ -25,7 +25,7 @@ from .crane import GROUND_CLEARANCE, Crane, clears_ground
 from .errors import InputError, SimulationError
 from .geometry import BoomPose
 from .numerics import TimeScales, check_steps, check_time_step
-from .shapers import Shaper, ShaperType, default_params, design
+from .shapers import Shaper, ShaperType, default_param_items, design
 from .stability import governing_tipping_load, pad_reactions
 from .swing import double_pendulum_frequencies, natural_frequency
 
@@ -71,10 +71,6 @@ FOLLOW_FRACTION = 0.98
 LIFT_OFF_M = 1e-4
 #: Shortest rope hoisting may reach, as a fraction of the initial rope (``--hoist-rate``).
 MIN_ROPE_FRACTION = 0.1
-
-
-def _default_shaper_params() -> tuple[tuple[str, float], ...]:
-    return tuple(default_params(ShaperType.MUMZV).items())
 
 
 @dataclass(frozen=True)
@@ -123,7 +119,7 @@ class SlewCase:
     speed_deg_s: float
     command: CommandKind = CommandKind.UNSHAPED
     shaper: ShaperType = ShaperType.MUMZV
-    shaper_params: tuple[tuple[str, float], ...] = field(default_factory=_default_shaper_params)
+    shaper_params: tuple[tuple[str, float], ...] = field(default_factory=default_param_items)
     start_deg: float = 90.0
     end_deg: float = 180.0
     time_step_s: float | None = None

@@ -11,14 +11,10 @@ from enum import StrEnum
 from pydantic import BaseModel, ConfigDict, Field, field_serializer, model_validator
 
 from ..engines import Engine
-from ..shapers import ShaperType, default_params
+from ..shapers import ShaperType, default_param_items
 from ..units import rpm_from_deg_s
 
 __all__ = ["EnvelopeSettings", "NotSimulated", "FailurePoint", "ScanResult", "EnvelopeRow", "Envelope"]
-
-
-def _default_shaper_params() -> tuple[tuple[str, float], ...]:
-    return tuple(default_params(ShaperType.MUMZV).items())
 
 
 #: Bounds on the work of one sweep: the scan's top speed (x the drive max) and the scan
@@ -52,7 +48,7 @@ class EnvelopeSettings(_Model):
     resolution: float = Field(default=0.01, description="fraction of the max speed")
     scan_limit: float = Field(default=2.0, description="scan up to this multiple of the max speed")
     shaper: ShaperType = ShaperType.MUMZV
-    shaper_params: tuple[tuple[str, float], ...] = Field(default_factory=_default_shaper_params)
+    shaper_params: tuple[tuple[str, float], ...] = Field(default_factory=default_param_items)
     start_deg: float = 90.0
     end_deg: float = 180.0
 

@@ -40,6 +40,7 @@ __all__ = [
     "SECOND_MODE_RATIO",
     "design",
     "default_params",
+    "default_param_items",
     "shaper_type",
     "mumzv",
     "umzv",
@@ -661,6 +662,27 @@ def default_params(kind: str | ShaperType) -> dict[str, float]:
     ({'deflection_ratio': 0.3}, {})
     """
     return {p.name: p.default for p in SHAPERS[shaper_type(kind).value].params if p.default is not None}
+
+
+def default_param_items(kind: str | ShaperType = ShaperType.MUMZV) -> tuple[tuple[str, float], ...]:
+    """:func:`default_params` as (name, value) pairs, the hashable form slew cases,
+    envelope settings and lift requests keep.
+
+    Parameters
+    ----------
+    kind : str or ShaperType
+        The shaper (default MUMZV).
+
+    Returns
+    -------
+    tuple of (str, float)
+
+    Examples
+    --------
+    >>> default_param_items()
+    (('deflection_ratio', 0.3),)
+    """
+    return tuple(default_params(kind).items())
 
 
 def design(name: str | ShaperType, omega_n: float, damping: float = 0.0, **params: float) -> Shaper:
