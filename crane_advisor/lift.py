@@ -40,7 +40,7 @@ from .engines import Engine, open_simulator, run_refined
 from .envelope import EnvelopeSettings
 from .envelope.scan import round_speed, scan_budget, scan_max_safe_speed
 from .errors import InputError
-from .formatting import UnitSystem, fmt_length, fmt_mass
+from .formatting import UnitSystem, fmt_length, fmt_mass, round_to_step
 from .ground import Mat, Soil, fmt_area, fmt_pressure, needed_mat_area
 from .shapers import Band, Shaper, ShaperType, default_param_items, design
 from .slewing import SlewCase, SlewResult
@@ -195,7 +195,8 @@ class Finding:
             return (f"with {fmt_mass(v['gross_kg'], u)}{' and the wind' if v['wind'] else ''} the crane tips at rest"
                     f" at slew angle {v['slew_angle_deg']:g} deg: no pad loads hold it")
         if self.code is Reason.WIND:
-            return (f"wind {v['speed_m_s']:g} m/s is above the {math.floor(10 * v['permissible_m_s'] + 1e-9) / 10:.1f}"
+            allowed = round_to_step(v["permissible_m_s"], 0.1, "down", strip=False)
+            return (f"wind {v['speed_m_s']:g} m/s is above the {allowed}"
                     f" m/s permitted for this load ({fmt_area(v['resistance_area_m2'], u)} of wind resistance area)")
         if self.code is Reason.GROUND:
             pads = v["pads"]

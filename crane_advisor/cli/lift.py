@@ -145,7 +145,7 @@ def _check(crane: "Crane", request: "LiftRequest") -> "Lift":
 def _print_lift(result: "Lift", u: "UnitSystem") -> None:
     from rich.table import Table
 
-    from ..formatting import fmt_angle, fmt_fixed, fmt_length, fmt_mass, fmt_reaction, fmt_seconds
+    from ..formatting import fmt_angle, fmt_fixed, fmt_length, fmt_mass, fmt_reaction, fmt_seconds, round_to_step
     from ..ground import fmt_area, fmt_pressure
     from ..report.lift_pages import band_text, speed_text
 
@@ -171,9 +171,9 @@ def _print_lift(result: "Lift", u: "UnitSystem") -> None:
                    else f"{fmt_mass(rated, u)} ({result.cell.limit.value if result.cell.limit else ''})")
     static.add_row("utilisation", "-" if result.utilisation is None else f"{100 * result.utilisation:.0f} %")
     w = result.wind
-    allowed = math.floor(10 * w.permissible_m_s + 1e-9) / 10
+    allowed = round_to_step(w.permissible_m_s, 0.1, "down", strip=False)
     static.add_row("wind", f"{'still air' if w.speed_m_s is None else f'{w.speed_m_s:g} m/s'}; permitted for this"
-                   f" load {allowed:.1f} m/s (chart {w.chart_wind_speed_m_s:g} m/s); force on the load"
+                   f" load {allowed} m/s (chart {w.chart_wind_speed_m_s:g} m/s); force on the load"
                    f" {fmt_reaction(w.force_n, u)}")
     if result.needed_mat_area_m2 is not None:
         static.add_row("mat area needed", f"{fmt_area(result.needed_mat_area_m2, u)} per pad")

@@ -29,6 +29,7 @@ from ..formatting import (
     fmt_mass,
     fmt_reaction,
     fmt_seconds,
+    round_to_step,
 )
 from ..ground import fmt_area, fmt_pressure
 from ..lift import Lift, SpeedLimits
@@ -59,9 +60,9 @@ def speed_text(deg_s: float) -> str:
     >>> speed_text(19.97)
     '19.9 deg/s, 3.32 rpm'
     """
-    down = math.floor(deg_s * 10 + 1e-9) / 10
-    rpm = math.floor(rpm_from_deg_s(deg_s) * 100 + 1e-9) / 100
-    return f"{down:.1f} deg/s, {rpm:.2f} rpm"
+    down = round_to_step(deg_s, 0.1, "down", strip=False)
+    rpm = round_to_step(rpm_from_deg_s(deg_s), 0.01, "down", strip=False)
+    return f"{down} deg/s, {rpm} rpm"
 
 
 def band_text(band: tuple[float, float], units: UnitSystem) -> str:
@@ -86,17 +87,16 @@ def band_text(band: tuple[float, float], units: UnitSystem) -> str:
     """
     low, high = (units.length(x) for x in band)
     step = 10.0 ** (math.floor(math.log10(high)) - 2)
-    low_r, high_r = math.ceil(low / step - 1e-9) * step, math.floor(high / step + 1e-9) * step
-    decimals = max(0, -int(math.floor(math.log10(step))))
-    return f"{low_r:.{decimals}f} - {high_r:.{decimals}f} {units.length_unit}"
+    low_r, high_r = (round_to_step(low, step, "up", strip=False), round_to_step(high, step, "down", strip=False))
+    return f"{low_r} - {high_r} {units.length_unit}"
 
 
 def _wind_text(m_s: float, units: UnitSystem) -> str:
     """A wind-speed limit, rounded down: m/s and km/h (SI), mph and m/s (imperial)."""
-    down = f"{math.floor(m_s * 10 + 1e-9) / 10:.1f} m/s"
+    down = f"{round_to_step(m_s, 0.1, 'down', strip=False)} m/s"
     if units.name == Units.IMPERIAL.value:
-        return f"{math.floor(m_s / 0.44704 + 1e-9):.0f} mph ({down})"
-    return f"{down} ({math.floor(m_s * 3.6 + 1e-9):.0f} km/h)"
+        return f"{round_to_step(m_s / 0.44704, 1.0, 'down')} mph ({down})"
+    return f"{down} ({round_to_step(m_s * 3.6, 1.0, 'down')} km/h)"
 
 
 def card_lines(lift: Lift, units: UnitSystem) -> dict[str, object]:
