@@ -98,6 +98,11 @@ class SlewCase:
         Swing periods simulated after the slew stops (default: the spec's).
     stop_on_tip : bool
         End the simulation at a tip-over.
+    early_stop : bool
+        End the simulation once the slew has stopped and its verdict is decided for the
+        rest of it (:mod:`crane_advisor.rest_bound`); the result's ``decided_at_s`` says
+        when, and its minimum margin and swings are then bounds. PyBullet and MuJoCo only
+        (the reduced-order engine simulates to the end).
     profile : tuple of (time s, rate deg/s), optional
         The slew-rate profile of a ``profile`` command.
     wind_force_n : float
@@ -125,6 +130,7 @@ class SlewCase:
     time_step_s: float | None = None
     settle_periods: float | None = None
     stop_on_tip: bool = True
+    early_stop: bool = False
     profile: tuple[tuple[float, float], ...] | None = None
     wind_force_n: float = 0.0
     hoist_rate_m_s: float = 0.0
@@ -150,6 +156,7 @@ class SlewCase:
             "time_step_s": self.time_step_s,
             "settle_periods": self.settle_periods,
             "stop_on_tip": self.stop_on_tip,
+            "early_stop": self.early_stop,
             "profile": [list(p) for p in self.profile] if self.profile else None,
             "wind_force_n": self.wind_force_n,
             "hoist_rate_m_s": self.hoist_rate_m_s,
@@ -679,6 +686,9 @@ class SlewResult:
     trace: Trace | None = field(default=None, repr=False)
     refined: bool = False  # near its threshold at the case's step: this is the re-run at a finer step
     unresolved: bool = False  # near its threshold, and the finer re-run was impossible: no verdict
+    # early_stop: the simulation ended here (s) with the rest bounded (crane_advisor.rest_bound);
+    # then min_stability_margin is a lower bound and the peak and residual swings upper bounds
+    decided_at_s: float | None = None
 
     def to_dict(self) -> dict:
         """Plain data for JSON: the metrics and the case's main fields."""

@@ -23,7 +23,8 @@ BASE = SlewCase(0.9144, 0.7, 0.5, 30.1)
 CHANGES = {
     "boom_length_m": 0.762, "radius_m": 0.6, "load_kg": 0.45, "speed_deg_s": 30.2, "command": "profile",
     "shaper": "zvd", "shaper_params": (("deflection_ratio", 0.25),), "start_deg": 0.0, "end_deg": 270.0,
-    "time_step_s": 1 / 480, "settle_periods": 4.0, "stop_on_tip": False, "profile": ((0.0, 1.0), (1.0, 0.0)),
+    "time_step_s": 1 / 480, "settle_periods": 4.0, "stop_on_tip": False, "early_stop": True,
+    "profile": ((0.0, 1.0), (1.0, 0.0)),
     "wind_force_n": 0.2, "hoist_rate_m_s": 0.01, "shaper_rope": "fixed",
 }
 SHAPER_FIELDS = {"shaper", "shaper_params", "shaper_rope"}

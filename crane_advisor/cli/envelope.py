@@ -82,6 +82,7 @@ def envelope(
     config: ConfigOpt = None,
     all_configs: AllConfigsOpt = False,
     scheduler: SchedulerOpt = None,
+    no_early_stop: Annotated[bool, typer.Option("--no-early-stop", help="Simulate every scanned slew to its end (the same results, slower; by default a slew ends once a bound proves its verdict for the rest).")] = False,
 ) -> None:
     """Dynamic safe-speed envelope: for every chart cell at its rated load, the failure
     map (unshaped 90 deg slews at fractions of max speed) and the maximum safe slew speed
@@ -114,6 +115,7 @@ def envelope(
                 crane, boom_length, engine=engine, load_fraction=load_fraction,
                 speed_fractions=_fractions(speed_fractions), scan_step=scan_step, resolution=resolution,
                 scan_limit=scan_limit, shaper=shaper_type, shaper_params=tuple(shaper_params(shaper_type, dl=dl).items()),
+                early_stop=not no_early_stop,
             )
         except CraneAdvisorError as error:
             raise (type(error)(f"{path}: {error}") if fleet else error) from None

@@ -93,6 +93,7 @@ import numpy as np
 
 from ..crane import Crane
 from ..errors import InputError
+from ..rest_bound import EarlyStop
 from ..slewing import (
     TIP_TILT_DEG,
     SlewCase,
@@ -103,6 +104,7 @@ from ..slewing import (
     slew_model,
     summarize,
 )
+from . import REFINE_MARGIN
 from .bullet import (
     HOIST_LINK_MASS_FRACTION,
     PAD_FRICTION,
@@ -450,6 +452,7 @@ class MujocoWorld:
         rec = np.empty((n_total // every + 1, 12 if payload < 0 else 15))
         tip_cos = math.cos(math.radians(TIP_TILT_DEG))
         tip_index = None
+        early = EarlyStop(model, case, command, REFINE_MARGIN)
         reaction = np.zeros(3)  # sums of fz, fz x, fz y over the sample interval
         load, tip, sq, sv = self.load_body, self.tip_body, self.slew_q, self.slew_v
         ramp_step = model.ramp * model.dt
@@ -482,7 +485,27 @@ class MujocoWorld:
                 tip_index = n - 1
                 if case.stop_on_tip:
                     break
+            if tip_index is None and early.decided(k + 1, float(d.qpos[sq]), float(d.qvel[sv]), (fz, fx, fy),
+                                                    self.swing_energy):
+                result = summarize(_trace(rec[:n], model), command, model, case, "mujoco", None, keep_trace)
+                return early.apply(result, (k + 1) * model.dt)
         return summarize(_trace(rec[:n], model), command, model, case, "mujoco", tip_index, keep_trace)
+
+    def swing_energy(self) -> float:
+        """The load's swing energy relative to the boom tip, J (one pendulum on a fixed rope;
+        after ``mj_kinematics``): kinetic energy of its velocity relative to the tip plus
+        ``m g`` times its height above the lowest point of its rope circle."""
+        mj, m, d = self.mj, self.model, self.data
+        mj.mj_comPos(m, d)
+        jac = np.zeros((3, m.nv))
+        mj.mj_jacBodyCom(m, d, jac, None, self.load_body)
+        load_velocity = jac @ d.qvel
+        tip = d.xpos[self.tip_body]
+        mj.mj_jac(m, d, jac, None, tip, self.tip_body)
+        relative = load_velocity - jac @ d.qvel
+        mass = float(m.body_subtreemass[self.load_body])
+        height = float(d.xipos[self.load_body][2] - tip[2]) + float(np.linalg.norm(d.xipos[self.load_body] - tip))
+        return 0.5 * mass * float(relative @ relative) + mass * float(-m.opt.gravity[2]) * height
 
 
 def open_simulator(gui: bool = False) -> MujocoWorld:

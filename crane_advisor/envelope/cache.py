@@ -68,6 +68,7 @@ class SimRecord(BaseModel):
     residual_swing_deg: float | None
     refined: bool
     unresolved: bool
+    decided_at_s: float | None = None  # stopped early with the rest bounded: margin and swings are bounds
 
 
 def result_modules(package: Path = _PACKAGE) -> list[str]:

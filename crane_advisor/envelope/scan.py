@@ -4,7 +4,9 @@ Tip-over is not monotonic in commanded speed (the stop can fall in or out of pha
 the swing), so the scan walks up in steps of ``scan_step`` x max speed, stops at the
 first failure and bisects between it and the last safe speed down to ``resolution``.
 The reported speed V has every scanned speed up to V simulated safe, and so has every
-other speed the caller simulated anyway (the failure map's) below V.
+other speed the caller simulated anyway (the failure map's) below V. (An envelope's scanned
+slews may end once their verdict is decided for the rest, :mod:`crane_advisor.rest_bound`:
+simulated to the point where a tested bound proves the rest safe.)
 """
 
 from __future__ import annotations
@@ -94,8 +96,10 @@ def scan_max_safe_speed(
 
 
 def scan_budget(settings: EnvelopeSettings, failure_map: bool) -> int:
-    """Most simulations one scan with ``settings`` can take: every scan speed, the
-    bisection, and the failure map's speeds when ``failure_map``."""
+    """Most simulations one scan with ``settings`` usually takes: every scan speed, the
+    bisection, the slew at the speed found simulated to its end, and the failure map's
+    speeds when ``failure_map``. (A scan whose early stops were proven wrong is run again,
+    past this budget.)"""
     scan = int(math.floor(settings.scan_limit / settings.scan_step + 1e-9))
     bisection = int(math.ceil(math.log2(settings.scan_step / settings.resolution))) + 1
-    return scan + bisection + (len(settings.speed_fractions) if failure_map else 0)
+    return scan + bisection + 1 + (len(settings.speed_fractions) if failure_map else 0)

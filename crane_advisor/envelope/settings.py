@@ -51,6 +51,7 @@ class EnvelopeSettings(_Model):
     shaper_params: tuple[tuple[str, float], ...] = Field(default_factory=default_param_items)
     start_deg: float = 90.0
     end_deg: float = 180.0
+    early_stop: bool = Field(default=True, description="end each scanned slew once its verdict is decided")
 
     @model_validator(mode="after")
     def _ranges(self) -> "EnvelopeSettings":

@@ -63,6 +63,14 @@ def run_scan(task: Task, settings: EnvelopeSettings, max_speed: float,
     """One task's work, in order: the failure map (unshaped only), then the scan with
     ``settings``, each slew's record from ``simulate``; ``max_speed`` is the crane's drive
     max, deg/s.
+
+    The failure map's slews are simulated to their end. With ``settings.early_stop`` the
+    scan's stop once their verdict is decided (``SlewCase.early_stop``,
+    :mod:`crane_advisor.rest_bound`), and the slew at the speed found is simulated to its
+    end for the metrics reported. Should that
+    slew not be safe after all (the bound failed), the scan is run again with every slew
+    to its end, and the task says so (``"bound_failed"``).
+
     Returns the failure map, the :class:`ScanResult` and the simulations asked for."""
     plan = task.plan
     assert plan.load_kg is not None
@@ -70,22 +78,34 @@ def run_scan(task: Task, settings: EnvelopeSettings, max_speed: float,
                     shaper=settings.shaper, shaper_params=settings.shaper_params, start_deg=settings.start_deg,
                     end_deg=settings.end_deg)
     out: dict[str, Any] = {"sims": 0}
+    whole: dict[float, SimRecord] = {}  # speed -> a slew simulated to its end
 
-    def run(speed: float) -> SimRecord:
+    def run(speed: float, early: bool) -> SimRecord:
+        if speed in whole:
+            return whole[speed]
         out["sims"] += 1
-        return simulate(base.with_(speed_deg_s=speed))
+        record = simulate(base.with_(speed_deg_s=speed, early_stop=early))
+        if not early:
+            whole[speed] = record
+        return record
 
-    if task.command is CommandKind.UNSHAPED:
+    unshaped = task.command is CommandKind.UNSHAPED
+    mapped = [round_speed(f * max_speed) for f in settings.speed_fractions] if unshaped else []
+    if unshaped:
         failure_map = {}
-        for fraction in settings.speed_fractions:
-            speed = round_speed(fraction * max_speed)
-            record = run(speed)
+        for fraction, speed in zip(settings.speed_fractions, mapped, strict=True):
+            record = run(speed, early=False)
             failure_map[f"{fraction:g}"] = FailurePoint(
                 speed_deg_s=speed, tipped=record.tipped, min_stability_margin=record.min_stability_margin)
         out["failure_map"] = failure_map
-    unshaped = task.command is CommandKind.UNSHAPED
-    mapped = [round_speed(f * max_speed) for f in settings.speed_fractions] if unshaped else []
-    speed, at_speed, limited = scan_max_safe_speed(run, is_safe, max_speed, settings, also=mapped)
+    speed, at_speed, limited = scan_max_safe_speed(lambda v: run(v, early=settings.early_stop), is_safe, max_speed,
+                                                   settings, also=mapped)
+    if at_speed is not None and at_speed.decided_at_s is not None:
+        at_speed = run(speed, early=False)
+        if not is_safe(at_speed):
+            out["bound_failed"] = True
+            speed, at_speed, limited = scan_max_safe_speed(lambda v: run(v, early=False), is_safe, max_speed,
+                                                           settings, also=mapped)
     out["scan"] = ScanResult(
         max_safe_speed_deg_s=speed,
         scan_limited=limited,
@@ -144,7 +164,12 @@ class Counter:
             self.put(message)
 
     def task_done(self, task: Task, out: dict, settings: EnvelopeSettings) -> None:
-        """A scan ended: its unused share of the budget counts as done."""
+        """A scan ended: its unused share of the budget counts as done; a scan whose early
+        stops were proven wrong is reported."""
+        if out.get("bound_failed"):
+            plan = task.plan
+            self.warning(f"the rest-of-slew bound failed at boom {plan.boom_length_m:g} m, radius {plan.radius_m:g} m"
+                         f" ({task.command.value}): that scan was run again with every slew to its end")
         with self._lock:
             self.skipped += max(0, scan_budget(settings, task.command is CommandKind.UNSHAPED) - out["sims"])
             self._report()

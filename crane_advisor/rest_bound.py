@@ -1,0 +1,256 @@
+"""A bound on the rest of a slew: when a simulation may stop because its verdict is decided.
+
+Once the slew has stopped and the drive holds the boom, the load swings freely below a
+boom tip at rest, and nothing the rest of the simulation could show is worse than what
+the swing's energy allows. :class:`RestBound` turns that into a lower bound on the
+stability margin for all later time, so an engine can end a slew there (``SlewCase``
+``early_stop``) without changing its verdict.
+
+The bound, for a point load ``m`` on a rope ``l`` below a tip at height ``h``:
+
+* **Energy.** Relative to the tip, ``E = m |w|^2 / 2 + m g l (1 - cos theta)`` (``w``
+  the load's velocity relative to the tip). The rope does no work on the load in the
+  tip's frame, so ``dE/dt = -m w . a_tip`` and ``d sqrt(E)/dt <= sqrt(m / 2) |a_tip|``:
+  with the tip still, ``E`` is conserved. The held boom's residual motion (the drive's
+  velocity servo creeps at up to 0.015 deg/s and varies by up to 0.19 deg/s in total
+  after the stop, measured in PyBullet) is covered by :data:`HOLD_RATE_VARIATION`, so
+  ``sqrt(E_max) = sqrt(E) + sqrt(m / 2) R_tip (|omega| + HOLD_RATE_VARIATION)``.
+* **Swing and tension.** The swing never exceeds ``theta_max``, ``m g l (1 - cos
+  theta_max) = E_max``; at inclination ``theta`` the rope's tension is
+  ``T = m g cos(theta) + m |w|^2 / l <= m g (3 cos(theta) - 2) + 2 E_max / l`` and at
+  least ``m g cos(theta)`` (the pendulum's tension; e.g. Meriam & Kraige,
+  *Engineering Mechanics: Dynamics*, the simple pendulum).
+* **Moments.** The crane without its load weighs ``W_c`` with its CoG at distance
+  ``d_c`` inside each tipping line; the rope pulls the tip (distance ``d_t`` inside the
+  line, height ``h``) down by ``T cos(theta)`` and sideways by ``T sin(theta)``, taken
+  outward across every line at once. The ground reaction's centre of pressure is then at
+  least ``(W_c d_c + T cos(theta) d_t - T sin(theta) h) / (W_c + T cos(theta))``
+  inside each line: a quasi-static balance of the crane (the carrier's rocking on its
+  pads, the held boom's own inertia and the load's size are covered by
+  :data:`ALLOWANCE`).
+* **Intervals.** ``[0, theta_max]`` is cut into :data:`THETA_INTERVALS` pieces; on each,
+  tension, ``cos`` and ``sin`` take their worst values of the piece, so the minimum is a
+  bound, not a sample. Slew angles within :data:`ANGLE_SLACK_DEG` of the boom's are
+  taken on a grid of :data:`ANGLE_STEP_DEG` (the arm changes by less than 1e-5 of the
+  radius between grid points).
+
+Divided by the static margin at the same slew angle, this is the stability margin's
+floor for the rest of the slew; an engine stops when the floor, less
+:data:`ALLOWANCE`, keeps every verdict (tip-over, lift-off, refinement) as it is.
+
+Only for one pendulum on a fixed rope in still air: with rigging, hoisting or wind the
+bound does not apply, and the slew is simulated to its end.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .commands import SlewCommand
+from .slewing import TARGET_TOL_DEG, SlewCase, SlewModel, SlewResult
+
+__all__ = ["ALLOWANCE", "HOLD_RATE_VARIATION", "CHECKS_PER_PERIOD", "RestBound", "EarlyStop"]
+
+#: Stability-margin allowance for what the quasi-static bound leaves out (the carrier
+#: rocking on its pads, the held boom's inertia, the load's size), subtracted from the
+#: floor. The largest shortfall of the bound seen was XXX over the slews of
+#: ``tests/test_rest_bound.py``.
+ALLOWANCE = 0.05
+#: Total variation of the held boom's slew rate after the stop allowed for in the energy
+#: bound, rad/s (0.25 deg/s; PyBullet's held servo showed up to 0.19 deg/s).
+HOLD_RATE_VARIATION = math.radians(0.25)
+#: Pieces of [0, theta_max] on which the bound is taken.
+THETA_INTERVALS = 32
+#: Slew angles within this of the boom's are bounded, deg (the held boom creeps).
+ANGLE_SLACK_DEG = 0.5
+#: Grid of those slew angles, deg.
+ANGLE_STEP_DEG = 0.125
+#: Slew rate below which the boom counts as stopped, deg/s (or 1 % of the peak rate).
+STILL_DEG_S = 0.05
+#: How often an engine asks for the floor once the slew has stopped, per swing period.
+CHECKS_PER_PERIOD = 4
+
+
+@dataclass(frozen=True)
+class RestBound:
+    """The stability-margin floor of the rest of one slew (see the module docstring).
+
+    Build it with :meth:`of`; ask :meth:`floor` at any instant after the slew stopped.
+    """
+
+    load: float  # kg
+    rope: float  # m
+    gravity: float  # m/s^2
+    tip_radius: float  # m
+    tip_height: float  # m
+    crane_weight: float  # N, the crane without its load
+    max_torque: float  # N m, the slew drive's
+
+    @classmethod
+    def of(cls, model: SlewModel, case: SlewCase) -> "RestBound | None":
+        """The bound for ``model`` (None where it does not apply: rigging, hoisting or wind)."""
+        if model.rigging_length is not None or model.hoist_rate or case.wind_force_n:
+            return None
+        crane, pose = model.crane, model.pose
+        masses, _ = crane.fixed_masses(pose, 0.0)
+        return cls(load=model.load, rope=model.rope_length, gravity=crane.gravity, tip_radius=pose.radius,
+                   tip_height=pose.tip_z, crane_weight=float(masses.sum()) * crane.gravity,
+                   max_torque=crane.drive.max_torque_n_m)
+
+    def swing_limit(self, energy: float, rate: float) -> float | None:
+        """The largest swing (rad) the rest can reach from swing ``energy`` (J, relative to
+        the tip) with the boom at slew ``rate`` (rad/s) and held; None when it could
+        reach 90 deg.
+
+        Examples
+        --------
+        >>> bound = RestBound(1.0, 1.0, 9.81, 1.0, 2.0, 100.0, 1e3)
+        >>> theta = math.radians(10.0)
+        >>> energy = 9.81 * (1 - math.cos(theta))  # at rest at 10 deg
+        >>> round(math.degrees(bound.swing_limit(energy, 0.0)), 2)  # + the held boom's allowance
+        10.08
+        """
+        root = math.sqrt(max(energy, 0.0)) + math.sqrt(self.load / 2) * self.tip_radius * (
+            abs(rate) + HOLD_RATE_VARIATION)
+        ratio = root**2 / (self.load * self.gravity * self.rope)
+        return None if ratio >= 1.0 else math.acos(1.0 - ratio)
+
+    def floor(self, model: SlewModel, alpha: float, energy: float, rate: float) -> float:
+        """Lower bound on the stability margin from now on, less :data:`ALLOWANCE`;
+        ``-inf`` when there is none (the swing could pass 90 deg, the rope's pull could
+        overpower the holding drive, or the crane is not statically stable here).
+
+        Parameters
+        ----------
+        model : SlewModel
+            The slew's model (its crane, pose and static margin).
+        alpha : float
+            The boom's slew angle now, rad.
+        energy : float
+            The swing's energy relative to the tip now, J.
+        rate : float
+            The boom's slew rate now, rad/s.
+
+        Returns
+        -------
+        float
+        """
+        theta_max = self.swing_limit(energy, rate)
+        if theta_max is None:
+            return -math.inf
+        m, g, rope, h = self.load, self.gravity, self.rope, self.tip_height
+        energy_max = m * g * rope * (1.0 - math.cos(theta_max))
+        edges = np.linspace(0.0, theta_max, THETA_INTERVALS + 1)
+        lo, hi = edges[:-1], edges[1:]
+        t_hi = m * g * (3.0 * np.cos(lo) - 2.0) + 2.0 * energy_max / rope  # falls with theta
+        t_lo = m * g * np.cos(hi)
+        # the drive must hold the boom against the rope's sideways pull at the tip
+        if float(t_hi[0]) * math.sin(theta_max) * self.tip_radius >= self.max_torque:
+            return -math.inf
+        vertical = np.stack([t_lo * np.cos(hi), t_lo * np.cos(lo), t_hi * np.cos(hi), t_hi * np.cos(lo)])
+        v_lo, v_hi = vertical.min(axis=0), vertical.max(axis=0)  # T cos(theta) on each piece
+        sideways = np.maximum(np.abs(t_lo), np.abs(t_hi)) * np.sin(hi)  # |T| sin(theta)
+
+        slack = math.radians(ANGLE_SLACK_DEG)
+        angles = np.linspace(alpha - slack, alpha + slack, int(round(2 * ANGLE_SLACK_DEG / ANGLE_STEP_DEG)) + 1)
+        crane, pose = model.crane, model.pose
+        masses, positions = crane.fixed_masses(pose, angles)
+        cog = np.einsum("i,aij->aj", masses, positions[..., :2]) / masses.sum()
+        tip = pose.radius * np.column_stack([np.cos(angles), np.sin(angles)])
+        d_c = crane.polygon.distances(cog)[:, None, :]  # (angle, 1, edge)
+        d_t = crane.polygon.distances(tip)[:, None, :]
+        w = self.crane_weight
+        numerator = (w * d_c + np.minimum(v_lo[None, :, None] * d_t, v_hi[None, :, None] * d_t)
+                     - (sideways * h)[None, :, None])
+        cop = np.where(numerator >= 0, numerator / (w + v_hi)[None, :, None], numerator / (w + v_lo)[None, :, None])
+        static = model.static_margin(angles)
+        if not (static > 0).all():
+            return -math.inf
+        return float((cop.min(axis=(1, 2)) / static).min()) - ALLOWANCE
+
+
+class EarlyStop:
+    """An engine's early stop (``SlewCase.early_stop``): asks :class:`RestBound` for the
+    floor once the slew has stopped and reached its target, :data:`CHECKS_PER_PERIOD`
+    times per swing period, and says when the rest cannot change a verdict.
+
+    Parameters
+    ----------
+    model : SlewModel
+        The slew's model.
+    case : SlewCase
+        The slew (its start and end angles, and whether to stop early at all).
+    command : SlewCommand
+        The reference the drive follows.
+    needed : float
+        The floor that decides the rest: above the verdicts' thresholds by their band
+        (:data:`crane_advisor.engines.REFINE_MARGIN` above 0).
+    """
+
+    def __init__(self, model: SlewModel, case: SlewCase, command: SlewCommand, needed: float) -> None:
+        self.model = model
+        self.bound = RestBound.of(model, case) if case.early_stop else None
+        self.needed = needed
+        self.first_step = len(command.rate)  # no check while the command runs
+        # rad/s: the boom has stopped (the held servo creeps at up to 0.015 deg/s)
+        self.still = max(0.01 * command.peak_rate, math.radians(STILL_DEG_S))
+        self.start = math.radians(case.start_deg)
+        self.direction = math.copysign(1.0, command.target_angle)
+        self.reach = abs(command.target_angle) - math.radians(TARGET_TOL_DEG)
+        self.every = max(1, int(2 * math.pi / model.omega_n / CHECKS_PER_PERIOD / model.dt))
+        self.next_step = self.first_step
+        self.progress = -math.inf
+        self.floor = -math.inf
+        self.swing = math.nan
+
+    def decided(self, step: int, alpha: float, rate: float, reaction: tuple[float, float, float],
+                energy: Callable[[], float]) -> bool:
+        """Whether the slew may end here.
+
+        Parameters
+        ----------
+        step : int
+            Steps since the slew's start.
+        alpha, rate : float
+            The boom's slew angle (rad) and rate (rad/s).
+        reaction : tuple of float
+            The sample's ground reaction ``(F_z, sum F_z x, sum F_z y)``, N and N m: the
+            carrier must stand on its pads now, with this sample's margin above ``needed``.
+        energy : callable
+            The swing's energy relative to the tip, J; asked only when needed.
+
+        Returns
+        -------
+        bool
+        """
+        self.progress = max(self.progress, self.direction * (alpha - self.start))
+        if self.bound is None or step < self.next_step or self.progress < self.reach or abs(rate) > self.still:
+            return False
+        fz, fx, fy = reaction
+        if not fz > 0:
+            return False
+        static = float(self.model.static_margin(np.asarray(alpha)))
+        margin = float(self.model.crane.polygon.margin([fx / fz, fy / fz])) / static
+        if not margin >= self.needed:
+            return False
+        self.next_step = step + self.every
+        now = energy()
+        self.floor = self.bound.floor(self.model, alpha, now, rate)
+        limit = self.bound.swing_limit(now, rate)
+        self.swing = math.nan if limit is None else math.degrees(limit)
+        return self.floor >= self.needed
+
+    def apply(self, result: SlewResult, time: float) -> SlewResult:
+        """``result`` of the simulation that ended at ``time`` (s) decided: its minimum
+        margin becomes the floor where that is lower, its swings the bound where that is
+        higher."""
+        result.decided_at_s = time
+        result.min_stability_margin = min(result.min_stability_margin, self.floor)
+        for name in ("peak_swing_deg", "peak_swing_tangential_deg", "peak_swing_radial_deg",
+                     "peak_payload_swing_deg", "residual_swing_deg", "residual_payload_swing_deg"):
+            setattr(result, name, max(getattr(result, name) or 0.0, self.swing))
+        return result

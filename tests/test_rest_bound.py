@@ -1,0 +1,151 @@
+"""The rest-of-slew bound (crane_advisor/rest_bound.py) and the early stop it allows.
+
+Independent truths: the crane at rest (the floor must come to the static margin's ratio,
+1, as the swing goes to nothing), an explicit force-and-moment balance of the crane under
+every rope pull the energy allows (the floor must lie below all of them), and PyBullet
+itself, each slew simulated to its end (benchmarks/early_stop.py: same verdicts, and the
+early results bounds of the whole run's)."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from crane_advisor import Crane, load_spec, rest_bound
+from crane_advisor.chart import chart_cell
+from crane_advisor.rest_bound import ALLOWANCE, HOLD_RATE_VARIATION, RestBound
+from crane_advisor.slewing import SlewCase, slew_model
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from early_stop import compare, random_cranes, shipped  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def at60():
+    crane = Crane.from_spec(load_spec(ROOT / "crane_specs" / "at-60t.yaml"))
+    case = SlewCase(41.0, 24.0, chart_cell(crane, 41.0, 24.0).rated_load_kg, 6.6)
+    return crane, case, slew_model(crane, case)
+
+
+def test_swing_limit_is_the_energy_level_with_the_hold_allowance(at60):
+    """m g l (1 - cos theta_max) = (sqrt(E) + sqrt(m/2) R (|omega| + hold))^2, exactly."""
+    _, case, model = at60
+    bound = RestBound.of(model, case)
+    m, g, rope, radius = model.load, model.crane.gravity, model.rope_length, model.pose.radius
+    for theta, rate in ((0.0, 0.0), (math.radians(5.0), 0.0), (math.radians(20.0), 1e-3)):
+        energy = m * g * rope * (1 - math.cos(theta))
+        root = math.sqrt(energy) + math.sqrt(m / 2) * radius * (rate + HOLD_RATE_VARIATION)
+        expected = math.acos(1 - root**2 / (m * g * rope))
+        assert bound.swing_limit(energy, rate) == pytest.approx(expected, rel=1e-12)
+    assert bound.swing_limit(2.0 * m * g * rope, 0.0) is None  # could pass 90 deg: no bound
+
+
+def test_floor_at_rest_is_the_static_margin(at60, monkeypatch):
+    """With no swing and no hold allowance the floor is the static stability margin, 1, less
+    the allowance (to 1e-3: the slew-angle grid's +-0.5 deg)."""
+    _, case, model = at60
+    bound = RestBound.of(model, case)
+    monkeypatch.setattr(rest_bound, "HOLD_RATE_VARIATION", 0.0)
+    alpha = math.radians(180.0)
+    floor = bound.floor(model, alpha, 0.0, 0.0)
+    assert floor + ALLOWANCE == pytest.approx(1.0, abs=1e-3)
+    assert floor + ALLOWANCE <= 1.0 + 1e-12
+
+
+def _balance_margin(model, alpha: float, theta: float, phi: float, tension: float) -> float:
+    """Stability margin of the crane at slew angle ``alpha`` with the rope inclined by
+    ``theta`` towards azimuth ``phi`` (world frame) pulling with ``tension`` N: the centre of
+    pressure from the vertical force and moment balance of the crane's point masses and the
+    rope's force at the tip, written out without the bound's code."""
+    crane, pose = model.crane, model.pose
+    masses, positions = crane.fixed_masses(pose, alpha)
+    g = crane.gravity
+    tip = np.array([pose.radius * math.cos(alpha), pose.radius * math.sin(alpha), pose.tip_z])
+    pull = tension * np.array([math.sin(theta) * math.cos(phi), math.sin(theta) * math.sin(phi), -math.cos(theta)])
+    forces = [(p, np.array([0.0, 0.0, -mass * g])) for mass, p in zip(masses, positions)] + [(tip, pull)]
+    fz = -sum(f[2] for _, f in forces)  # the ground pushes up this much
+    moment = sum(np.cross(p, f) for p, f in forces)  # about the origin on the ground
+    # ground reaction at the CoP (x, y, 0): its moment (y fz, -x fz, .) cancels the rest
+    cop = np.array([moment[1] / fz, -moment[0] / fz])
+    return float(crane.polygon.margin(cop) / model.static_margin(alpha))
+
+
+def test_floor_lies_below_every_rope_pull_the_energy_allows(at60):
+    """For swing energies of 1-5 deg, 400 random states (inclination within the energy's
+    reach, any azimuth, any tension between m g cos(theta) and the most the energy gives)
+    at slew angles within the bound's +-0.5 deg: the explicit balance is never below the
+    floor before the allowance."""
+    _, case, model = at60
+    bound = RestBound.of(model, case)
+    rng = np.random.default_rng(3)
+    m, g, rope = model.load, model.crane.gravity, model.rope_length
+    alpha = math.radians(150.0)
+    for amplitude in (1.0, 3.0, 5.0):
+        energy = m * g * rope * (1 - math.cos(math.radians(amplitude)))
+        floor = bound.floor(model, alpha, energy, 0.0) + ALLOWANCE
+        theta_max = bound.swing_limit(energy, 0.0)
+        e_max = m * g * rope * (1 - math.cos(theta_max))
+        worst = math.inf
+        for _ in range(400):
+            theta = rng.uniform(0, theta_max)
+            t_max = m * g * (3 * math.cos(theta) - 2) + 2 * e_max / rope
+            tension = rng.uniform(m * g * math.cos(theta), t_max)
+            a = alpha + math.radians(rng.uniform(-0.5, 0.5))
+            worst = min(worst, _balance_margin(model, a, theta, rng.uniform(0, 2 * math.pi), tension))
+        assert floor <= worst + 1e-9, (amplitude, floor, worst)
+        assert worst - floor < 0.5  # and it is not a vacuous bound
+    # 15 deg: the rope's sideways pull at the tip, 9 t x g x sin(15 deg) x 24 m = 548 kN m,
+    # could turn the boom against the drive's 250 kN m: no bound
+    energy = m * g * rope * (1 - math.cos(math.radians(15.0)))
+    assert bound.floor(model, alpha, energy, 0.0) == -math.inf
+
+
+def test_the_bound_does_not_apply_with_rigging_hoisting_or_wind(at60):
+    crane, case, model = at60
+    assert RestBound.of(model, case.with_(wind_force_n=100.0)) is None
+    hoisted = case.with_(hoist_rate_m_s=0.1)
+    assert RestBound.of(slew_model(crane, hoisted), hoisted) is None
+    rigged, fine = crane.with_hoist(rigging_length=2.0), case.with_(time_step_s=0.005)
+    assert RestBound.of(slew_model(rigged, fine), fine) is None
+
+
+def test_early_stops_keep_every_verdict_and_bound_every_result():
+    """PyBullet, each slew to its end and stopped early (the lab crane at four radii, the
+    AT-60 41 m boom at two, 25-200 % of the drive max, both commands; 6 random cranes):
+    the same verdicts (tipped, reached target, refined, unresolved) everywhere; the early
+    minimum margin never above the whole run's, its swings never below; the floor before
+    the allowance never more than the allowance above the true minimum after the stop
+    (measured on 20 random cranes too: see ALLOWANCE); and at least half the slews decided
+    early, saving at least a quarter of the simulated time."""
+    cranes = [shipped("lab-crane.yaml", 0.9144, (0.5, 0.6, 0.7, 0.8)), shipped("at-60t.yaml", 41.0, (24.0, 36.0))]
+    out = compare(cranes + random_cranes(range(6)))
+    assert out["slews"] >= 80
+    assert out["differ"] == []
+    assert out["not_bounds"] == []
+    assert max(out["shortfall"]) <= ALLOWANCE
+    assert out["decided"] >= 0.5 * out["slews"]
+    assert out["early_s"] <= 0.75 * out["full_s"]
+
+
+def test_an_envelope_with_early_stops_equals_one_without():
+    """The lab crane's 0.9144 m boom, every chart radius (scan step 10 %, resolution 2 %, to
+    1.5 x the drive max): the rows with early stops are those of every slew simulated to
+    its end, float for float; the scans are the same, plus at most the speed found of
+    each simulated again to its end."""
+    from crane_advisor.envelope import EnvelopeSettings, compute_envelope
+
+    spec = load_spec(ROOT / "crane_specs" / "lab-crane.yaml")
+    common = dict(boom_lengths_m=(0.9144,), scan_step=0.1, resolution=0.02, scan_limit=1.5)
+    early = compute_envelope(spec, EnvelopeSettings(**common), jobs=1, cache_dir=None)
+    whole = compute_envelope(spec, EnvelopeSettings(early_stop=False, **common), jobs=1, cache_dir=None)
+    assert [r.model_dump() for r in early.rows] == [r.model_dump() for r in whole.rows]
+    assert sum(r.unshaped is not None for r in early.rows) >= 5
+    # each scan's speed found was simulated again to its end: one more simulation per scan at most
+    scans = 2 * sum(r.unshaped is not None for r in early.rows)
+    assert whole.simulations <= early.simulations <= whole.simulations + scans
