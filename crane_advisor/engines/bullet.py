@@ -234,6 +234,8 @@ class BulletWorld:
         :meth:`step` the slew."""
         body = self.build(model, start_angle)
         self.model = model
+        self.ramp_step = model.ramp * model.dt  # rad/s per step (inf: no ramp)
+        self.torque = model.crane.drive.max_torque_n_m
         self.target = 0.0
         self.steps = 0
         for _ in range(int(round(SETTLE_S / model.dt))):
@@ -264,19 +266,20 @@ class BulletWorld:
         behind does not catch up faster); the servo lands within 0.02 deg/s of each target.
         """
         c, model = self.client, self.model
-        ramp_step = model.ramp * model.dt
-        if math.isfinite(ramp_step):
+        ramp_step = self.ramp_step
+        if ramp_step != math.inf:
             now = pb.getJointState(self.body, 0, physicsClientId=c)[1]
             rate = self.target + min(max(rate - self.target, -ramp_step), ramp_step)
             rate = min(max(rate, now - ramp_step), now + ramp_step)
         if rate != self.target:
-            pb.setJointMotorControl2(self.body, 0, pb.VELOCITY_CONTROL, targetVelocity=rate,
-                                     force=model.crane.drive.max_torque_n_m, physicsClientId=c)
+            pb.setJointMotorControl2(self.body, 0, pb.VELOCITY_CONTROL, targetVelocity=rate, force=self.torque,
+                                     physicsClientId=c)
             self.target = rate
         if model.wind_force:
             self.push(model.wind_force)
         self.steps += 1
-        self.hoist(self.steps * model.dt)
+        if self.hoisted:
+            self.hoist(self.steps * model.dt)
         pb.stepSimulation(physicsClientId=c)
 
     def ground_reaction(self) -> tuple[float, float, float]:
@@ -286,9 +289,10 @@ class BulletWorld:
         for contact in pb.getContactPoints(self.body, self.ground, -1, -1, physicsClientId=self.client):
             force = contact[9]
             if force > 0.0 and contact[8] <= 0.0:
+                position = contact[6]
                 fz += force
-                fx += force * contact[6][0]
-                fy += force * contact[6][1]
+                fx += force * position[0]
+                fy += force * position[1]
         return fz, fx, fy
 
     def observe(self) -> tuple[float, float, float, tuple[float, float, float], tuple[float, float]]:
