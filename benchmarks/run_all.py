@@ -11,6 +11,7 @@ BENCHMARKS = [
     ("bench_envelope.py", ["--engine", "pybullet"]),
     ("bench_envelope.py", ["--engine", "pendulum"]),
     ("bench_dask.py", []),  # skipped without the optional extra crane-advisor[dask]
+    ("bench_full_envelope.py", ["--compare"]),  # about 10 min: the AT-60's whole envelope, twice
 ]
 for name, argv in BENCHMARKS:
     print(f"\n## {name} {' '.join(argv)}", flush=True)

@@ -57,8 +57,8 @@ __all__ = ["ALLOWANCE", "HOLD_RATE_VARIATION", "CHECKS_PER_PERIOD", "RestBound",
 
 #: Stability-margin allowance for what the quasi-static bound leaves out (the carrier
 #: rocking on its pads, the held boom's inertia, the load's size), subtracted from the
-#: floor. The largest shortfall of the bound seen was XXX over the slews of
-#: ``tests/test_rest_bound.py``.
+#: floor. Before it, the bound came out above the whole run's lowest margin after the stop
+#: by at most 0.0034 (324 PyBullet slews on 42 cranes, ``benchmarks/early_stop.py 40``).
 ALLOWANCE = 0.05
 #: Total variation of the held boom's slew rate after the stop allowed for in the energy
 #: bound, rad/s (0.25 deg/s; PyBullet's held servo showed up to 0.19 deg/s).
@@ -97,7 +97,7 @@ class RestBound:
             return None
         crane, pose = model.crane, model.pose
         masses, _ = crane.fixed_masses(pose, 0.0)
-        return cls(load=model.load, rope=model.rope_length, gravity=crane.gravity, tip_radius=pose.radius,
+        return cls(load=model.load, rope=model.rope_length, gravity=crane.gravity, tip_radius=pose.tip_r,
                    tip_height=pose.tip_z, crane_weight=float(masses.sum()) * crane.gravity,
                    max_torque=crane.drive.max_torque_n_m)
 
@@ -160,7 +160,7 @@ class RestBound:
         crane, pose = model.crane, model.pose
         masses, positions = crane.fixed_masses(pose, angles)
         cog = np.einsum("i,aij->aj", masses, positions[..., :2]) / masses.sum()
-        tip = pose.radius * np.column_stack([np.cos(angles), np.sin(angles)])
+        tip = pose.tip_r * np.column_stack([np.cos(angles), np.sin(angles)])
         d_c = crane.polygon.distances(cog)[:, None, :]  # (angle, 1, edge)
         d_t = crane.polygon.distances(tip)[:, None, :]
         w = self.crane_weight

@@ -37,7 +37,7 @@ def test_swing_limit_is_the_energy_level_with_the_hold_allowance(at60):
     """m g l (1 - cos theta_max) = (sqrt(E) + sqrt(m/2) R (|omega| + hold))^2, exactly."""
     _, case, model = at60
     bound = RestBound.of(model, case)
-    m, g, rope, radius = model.load, model.crane.gravity, model.rope_length, model.pose.radius
+    m, g, rope, radius = model.load, model.crane.gravity, model.rope_length, model.pose.tip_r
     for theta, rate in ((0.0, 0.0), (math.radians(5.0), 0.0), (math.radians(20.0), 1e-3)):
         energy = m * g * rope * (1 - math.cos(theta))
         root = math.sqrt(energy) + math.sqrt(m / 2) * radius * (rate + HOLD_RATE_VARIATION)
@@ -66,7 +66,7 @@ def _balance_margin(model, alpha: float, theta: float, phi: float, tension: floa
     crane, pose = model.crane, model.pose
     masses, positions = crane.fixed_masses(pose, alpha)
     g = crane.gravity
-    tip = np.array([pose.radius * math.cos(alpha), pose.radius * math.sin(alpha), pose.tip_z])
+    tip = np.array([pose.tip_r * math.cos(alpha), pose.tip_r * math.sin(alpha), pose.tip_z])
     pull = tension * np.array([math.sin(theta) * math.cos(phi), math.sin(theta) * math.sin(phi), -math.cos(theta)])
     forces = [(p, np.array([0.0, 0.0, -mass * g])) for mass, p in zip(masses, positions)] + [(tip, pull)]
     fz = -sum(f[2] for _, f in forces)  # the ground pushes up this much
