@@ -22,12 +22,21 @@ The bound, for a point load ``m`` on a rope ``l`` below a tip at height ``h``:
   *Engineering Mechanics: Dynamics*, the simple pendulum).
 * **Moments.** The crane without its load weighs ``W_c`` with its CoG at distance
   ``d_c`` inside each tipping line; the rope pulls the tip (distance ``d_t`` inside the
-  line, height ``h``) down by ``T cos(theta)`` and sideways by ``T sin(theta)``, taken
-  outward across every line at once. The ground reaction's centre of pressure is then at
-  least ``(W_c d_c + T cos(theta) d_t - T sin(theta) h) / (W_c + T cos(theta))``
-  inside each line: a quasi-static balance of the crane (the carrier's rocking on its
-  pads, the held boom's own inertia and the load's size are covered by
-  :data:`ALLOWANCE`).
+  line, height ``h``) down by ``T cos(theta)`` and outward across the line by ``T`` times
+  the load's reach across it over ``l`` (at most ``sin(theta)``). The ground reaction's
+  centre of pressure is then at least ``(W_c d_c + T cos(theta) d_t - T s h) / (W_c + T
+  cos(theta))`` inside each line, ``s`` that reach over ``l``: a quasi-static balance of
+  the crane (the carrier's rocking on its pads, the held boom's own inertia and the load's
+  size are covered by :data:`ALLOWANCE`).
+* **Direction.** Below a tip at rest the load's horizontal offset ``x`` moves, for small
+  swings, on a fixed ellipse (a two-dimensional harmonic oscillator), so its reach across a
+  line of outward normal ``n`` is ``sqrt((x.n)^2 + (v.n / omega_n)^2)`` from the offset and
+  velocity now. At finite swing the ellipse turns, by Airy's precession of the spherical
+  pendulum, ``(3/8) (a b / l^2) omega_n`` rad/s for semi-axes ``a``, ``b``: the reach is
+  taken with twice that turn over the time left, :data:`REACH_FACTOR` times, plus the held
+  boom's allowance, and never above the energy's ``l sin(theta)``. (Airy, "On a
+  correction sometimes required in the determination of the period of the Foucault
+  pendulum", 1851; e.g. Olsson, Am. J. Phys. 49, 531, 1981.)
 * **Intervals.** ``[0, theta_max]`` is cut into :data:`THETA_INTERVALS` pieces; on each,
   tension, ``cos`` and ``sin`` take their worst values of the piece, so the minimum is a
   bound, not a sample. Slew angles within :data:`ANGLE_SLACK_DEG` of the boom's are
@@ -53,16 +62,20 @@ import numpy as np
 from .commands import SlewCommand
 from .slewing import TARGET_TOL_DEG, SlewCase, SlewModel, SlewResult
 
-__all__ = ["ALLOWANCE", "HOLD_RATE_VARIATION", "CHECKS_PER_PERIOD", "RestBound", "EarlyStop"]
+__all__ = ["ALLOWANCE", "HOLD_RATE_VARIATION", "REACH_FACTOR", "CHECKS_PER_PERIOD", "Swing", "RestBound", "EarlyStop"]
 
 #: Stability-margin allowance for what the quasi-static bound leaves out (the carrier
 #: rocking on its pads, the held boom's inertia, the load's size), subtracted from the
 #: floor. Before it, the bound came out above the whole run's lowest margin after the stop
-#: by at most 0.0034 (324 PyBullet slews on 42 cranes, ``benchmarks/early_stop.py 40``).
+#: by at most 0.0060 (324 PyBullet slews on 42 cranes, ``benchmarks/early_stop.py 40``).
 ALLOWANCE = 0.05
 #: Total variation of the held boom's slew rate after the stop allowed for in the energy
 #: bound, rad/s (0.25 deg/s; PyBullet's held servo showed up to 0.19 deg/s).
 HOLD_RATE_VARIATION = math.radians(0.25)
+#: The small-swing ellipse's reach across a tipping line is taken this many times: its
+#: linear estimate from offset and velocity overstates a planar swing's reach by 0.6 % at
+#: 12 deg and understates none up to 30 deg by more than 2 %.
+REACH_FACTOR = 1.05
 #: Pieces of [0, theta_max] on which the bound is taken.
 THETA_INTERVALS = 32
 #: Slew angles within this of the boom's are bounded, deg (the held boom creeps).
@@ -73,6 +86,15 @@ ANGLE_STEP_DEG = 0.125
 STILL_DEG_S = 0.05
 #: How often an engine asks for the floor once the slew has stopped, per swing period.
 CHECKS_PER_PERIOD = 4
+
+
+@dataclass(frozen=True)
+class Swing:
+    """The load's swing now, relative to the boom tip (one pendulum)."""
+
+    energy: float  # J: kinetic energy relative to the tip + m g x height above the rope circle's lowest point
+    offset: tuple[float, float]  # m: the load's horizontal offset from below the tip
+    velocity: tuple[float, float]  # m/s: its horizontal velocity relative to the tip
 
 
 @dataclass(frozen=True)
@@ -119,7 +141,26 @@ class RestBound:
         ratio = root**2 / (self.load * self.gravity * self.rope)
         return None if ratio >= 1.0 else math.acos(1.0 - ratio)
 
-    def floor(self, model: SlewModel, alpha: float, energy: float, rate: float) -> float:
+    def reach(self, swing: Swing, rate: float, normals: np.ndarray, omega_n: float, remaining: float) -> np.ndarray:
+        """How far (m) the load can get outward across each line of outward unit
+        ``normals`` ((k, 2)) in the ``remaining`` s, from ``swing`` with the boom at slew
+        ``rate`` (rad/s) and held (the direction bullet of the module docstring).
+
+        Examples
+        --------
+        >>> bound = RestBound(1.0, 1.0, 9.81, 1.0, 2.0, 100.0, 1e3)
+        >>> planar = Swing(0.0, (0.1, 0.0), (0.0, 0.0))  # at rest 0.1 m out along x: 5 % and the kick
+        >>> np.round(bound.reach(planar, 0.0, np.array([[1.0, 0.0], [0.0, 1.0]]), 3.13, 10.0), 4)
+        array([0.1064, 0.0014])
+        """
+        offset, velocity = np.asarray(swing.offset), np.asarray(swing.velocity) / omega_n
+        ellipse = np.column_stack([offset, velocity])  # x(t) = offset cos(w t) + velocity / w sin(w t)
+        axes = np.linalg.svd(ellipse, compute_uv=False)  # semi-axes a >= b, m
+        turn = 2.0 * 3.0 / 8.0 * axes[0] * axes[1] / self.rope**2 * omega_n * remaining  # twice Airy's, rad
+        held = self.tip_radius * (abs(rate) + HOLD_RATE_VARIATION) / omega_n  # the held boom's kick, m
+        return np.asarray(REACH_FACTOR * (np.linalg.norm(normals @ ellipse, axis=1) + axes[0] * turn) + held)
+
+    def floor(self, model: SlewModel, alpha: float, swing: Swing, rate: float, remaining: float) -> float:
         """Lower bound on the stability margin from now on, less :data:`ALLOWANCE`;
         ``-inf`` when there is none (the swing could pass 90 deg, the rope's pull could
         overpower the holding drive, or the crane is not statically stable here).
@@ -130,16 +171,18 @@ class RestBound:
             The slew's model (its crane, pose and static margin).
         alpha : float
             The boom's slew angle now, rad.
-        energy : float
-            The swing's energy relative to the tip now, J.
+        swing : Swing
+            The load's swing now.
         rate : float
             The boom's slew rate now, rad/s.
+        remaining : float
+            Time left to simulate, s.
 
         Returns
         -------
         float
         """
-        theta_max = self.swing_limit(energy, rate)
+        theta_max = self.swing_limit(swing.energy, rate)
         if theta_max is None:
             return -math.inf
         m, g, rope, h = self.load, self.gravity, self.rope, self.tip_height
@@ -148,16 +191,19 @@ class RestBound:
         lo, hi = edges[:-1], edges[1:]
         t_hi = m * g * (3.0 * np.cos(lo) - 2.0) + 2.0 * energy_max / rope  # falls with theta
         t_lo = m * g * np.cos(hi)
-        # the drive must hold the boom against the rope's sideways pull at the tip
-        if float(t_hi[0]) * math.sin(theta_max) * self.tip_radius >= self.max_torque:
-            return -math.inf
         vertical = np.stack([t_lo * np.cos(hi), t_lo * np.cos(lo), t_hi * np.cos(hi), t_hi * np.cos(lo)])
         v_lo, v_hi = vertical.min(axis=0), vertical.max(axis=0)  # T cos(theta) on each piece
-        sideways = np.maximum(np.abs(t_lo), np.abs(t_hi)) * np.sin(hi)  # |T| sin(theta)
+        crane, pose = model.crane, model.pose
+        tangent = np.array([[-math.sin(alpha), math.cos(alpha)]])  # the slew direction at the tip
+        reach = self.reach(swing, rate, np.vstack([crane.polygon.normals, tangent]), model.omega_n, remaining)
+        # the drive must hold the boom against the rope's pull along the slew direction at the tip
+        if float(t_hi[0]) * min(math.sin(theta_max), reach[-1] / rope) * self.tip_radius >= self.max_torque:
+            return -math.inf
+        across = np.minimum(np.sin(hi)[:, None], reach[None, :-1] / rope)  # (piece, edge)
+        sideways = np.maximum(np.abs(t_lo), np.abs(t_hi))[:, None] * across  # |T| x reach / l
 
         slack = math.radians(ANGLE_SLACK_DEG)
         angles = np.linspace(alpha - slack, alpha + slack, int(round(2 * ANGLE_SLACK_DEG / ANGLE_STEP_DEG)) + 1)
-        crane, pose = model.crane, model.pose
         masses, positions = crane.fixed_masses(pose, angles)
         cog = np.einsum("i,aij->aj", masses, positions[..., :2]) / masses.sum()
         tip = pose.tip_r * np.column_stack([np.cos(angles), np.sin(angles)])
@@ -165,7 +211,7 @@ class RestBound:
         d_t = crane.polygon.distances(tip)[:, None, :]
         w = self.crane_weight
         numerator = (w * d_c + np.minimum(v_lo[None, :, None] * d_t, v_hi[None, :, None] * d_t)
-                     - (sideways * h)[None, :, None])
+                     - (sideways * h)[None, :, :])
         cop = np.where(numerator >= 0, numerator / (w + v_hi)[None, :, None], numerator / (w + v_lo)[None, :, None])
         static = model.static_margin(angles)
         if not (static > 0).all():
@@ -189,10 +235,13 @@ class EarlyStop:
     needed : float
         The floor that decides the rest: above the verdicts' thresholds by their band
         (:data:`crane_advisor.engines.REFINE_MARGIN` above 0).
+    steps : int
+        Steps the whole simulation would take.
     """
 
-    def __init__(self, model: SlewModel, case: SlewCase, command: SlewCommand, needed: float) -> None:
+    def __init__(self, model: SlewModel, case: SlewCase, command: SlewCommand, needed: float, steps: int) -> None:
         self.model = model
+        self.steps = steps
         self.bound = RestBound.of(model, case) if case.early_stop else None
         self.needed = needed
         self.first_step = len(command.rate)  # no check while the command runs
@@ -208,7 +257,7 @@ class EarlyStop:
         self.swing = math.nan
 
     def decided(self, step: int, alpha: float, rate: float, reaction: tuple[float, float, float],
-                energy: Callable[[], float]) -> bool:
+                swing: Callable[[], Swing]) -> bool:
         """Whether the slew may end here.
 
         Parameters
@@ -220,8 +269,8 @@ class EarlyStop:
         reaction : tuple of float
             The sample's ground reaction ``(F_z, sum F_z x, sum F_z y)``, N and N m: the
             carrier must stand on its pads now, with this sample's margin above ``needed``.
-        energy : callable
-            The swing's energy relative to the tip, J; asked only when needed.
+        swing : callable
+            The load's swing now; asked only when needed.
 
         Returns
         -------
@@ -238,9 +287,9 @@ class EarlyStop:
         if not margin >= self.needed:
             return False
         self.next_step = step + self.every
-        now = energy()
-        self.floor = self.bound.floor(self.model, alpha, now, rate)
-        limit = self.bound.swing_limit(now, rate)
+        now = swing()
+        self.floor = self.bound.floor(self.model, alpha, now, rate, (self.steps - step) * self.model.dt)
+        limit = self.bound.swing_limit(now.energy, rate)
         self.swing = math.nan if limit is None else math.degrees(limit)
         return self.floor >= self.needed
 

@@ -17,7 +17,7 @@ import pytest
 
 from crane_advisor import Crane, load_spec, rest_bound
 from crane_advisor.chart import chart_cell
-from crane_advisor.rest_bound import ALLOWANCE, HOLD_RATE_VARIATION, RestBound
+from crane_advisor.rest_bound import ALLOWANCE, HOLD_RATE_VARIATION, RestBound, Swing
 from crane_advisor.slewing import SlewCase, slew_model
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -53,21 +53,21 @@ def test_floor_at_rest_is_the_static_margin(at60, monkeypatch):
     bound = RestBound.of(model, case)
     monkeypatch.setattr(rest_bound, "HOLD_RATE_VARIATION", 0.0)
     alpha = math.radians(180.0)
-    floor = bound.floor(model, alpha, 0.0, 0.0)
+    floor = bound.floor(model, alpha, Swing(0.0, (0.0, 0.0), (0.0, 0.0)), 0.0, 20.0)
     assert floor + ALLOWANCE == pytest.approx(1.0, abs=1e-3)
     assert floor + ALLOWANCE <= 1.0 + 1e-12
 
 
-def _balance_margin(model, alpha: float, theta: float, phi: float, tension: float) -> float:
-    """Stability margin of the crane at slew angle ``alpha`` with the rope inclined by
-    ``theta`` towards azimuth ``phi`` (world frame) pulling with ``tension`` N: the centre of
-    pressure from the vertical force and moment balance of the crane's point masses and the
-    rope's force at the tip, written out without the bound's code."""
+def _balance_margin(model, alpha: float, rope_vector: np.ndarray, tension: float) -> float:
+    """Stability margin of the crane at slew angle ``alpha`` with the rope along
+    ``rope_vector`` (tip to load) pulling with ``tension`` N: the centre of pressure from
+    the vertical force and moment balance of the crane's point masses and the rope's force
+    at the tip, written out without the bound's code."""
     crane, pose = model.crane, model.pose
     masses, positions = crane.fixed_masses(pose, alpha)
     g = crane.gravity
     tip = np.array([pose.tip_r * math.cos(alpha), pose.tip_r * math.sin(alpha), pose.tip_z])
-    pull = tension * np.array([math.sin(theta) * math.cos(phi), math.sin(theta) * math.sin(phi), -math.cos(theta)])
+    pull = tension * rope_vector / np.linalg.norm(rope_vector)
     forces = [(p, np.array([0.0, 0.0, -mass * g])) for mass, p in zip(masses, positions)] + [(tip, pull)]
     fz = -sum(f[2] for _, f in forces)  # the ground pushes up this much
     moment = sum(np.cross(p, f) for p, f in forces)  # about the origin on the ground
@@ -76,34 +76,71 @@ def _balance_margin(model, alpha: float, theta: float, phi: float, tension: floa
     return float(crane.polygon.margin(cop) / model.static_margin(alpha))
 
 
-def test_floor_lies_below_every_rope_pull_the_energy_allows(at60):
-    """For swing energies of 1-5 deg, 400 random states (inclination within the energy's
-    reach, any azimuth, any tension between m g cos(theta) and the most the energy gives)
-    at slew angles within the bound's +-0.5 deg: the explicit balance is never below the
-    floor before the allowance."""
+def _free_swing(model, offset, velocity, seconds):
+    """The nonlinear spherical pendulum below a fixed tip, integrated independently
+    (Cartesian, the rope as a constraint: r'' = g - lambda r, lambda = (|v|^2 - g r_z) / l^2):
+    rope vectors (n, 3) m and tensions (n,) N at 4,000 instants over ``seconds``."""
+    from scipy.integrate import solve_ivp
+
+    g, rope, m = model.crane.gravity, model.rope_length, model.load
+    x, y = offset
+    r0 = np.array([x, y, -math.sqrt(rope**2 - x * x - y * y)])
+    v0 = np.array([velocity[0], velocity[1], 0.0])
+    v0[2] = -(r0[:2] @ v0[:2]) / r0[2]  # tangent to the sphere
+
+    def rates(_, state):
+        r, v = state[:3], state[3:]
+        lam = (v @ v - g * r[2]) / rope**2
+        return np.concatenate([v, [0.0, 0.0, -g] - lam * r])
+
+    times = np.linspace(0.0, seconds, 4000)
+    sol = solve_ivp(rates, (0.0, seconds), np.concatenate([r0, v0]), t_eval=times, rtol=1e-10, atol=1e-12)
+    r, v = sol.y[:3].T, sol.y[3:].T
+    tension = m * (np.einsum("ij,ij->i", v, v) - g * r[:, 2]) / rope
+    return r, tension
+
+
+@pytest.mark.parametrize("amplitude, across, turning", [(3.0, 0.0, 0.0), (12.0, 0.0, 0.0), (10.0, 0.2, 0.0),
+                                                        (5.0, 1.0, 0.0), (12.0, 0.1, 0.4), (5.0, 0.5, 2.5)])
+def test_floor_lies_below_the_free_swing_integrated_apart(at60, amplitude, across, turning):
+    """Free swings below the AT-60's tip at rest (41 m boom, 24 m, rated load), planar,
+    elliptical and conical, in several directions relative to the boom: the nonlinear
+    spherical pendulum integrated with scipy over three periods, its tension and rope
+    direction put through the explicit balance at each instant, is never below the floor
+    before the allowance, and the floor is not vacuous (within 0.5 of the true minimum)."""
     _, case, model = at60
     bound = RestBound.of(model, case)
-    rng = np.random.default_rng(3)
+    g, rope, m = model.crane.gravity, model.rope_length, model.load
+    alpha = math.radians(160.0)
+    radial = np.array([math.cos(alpha + turning), math.sin(alpha + turning)])
+    side = np.array([-radial[1], radial[0]])
+    a = rope * math.sin(math.radians(amplitude))
+    offset = a * radial  # at the turning point of the swing, moving across it
+    velocity = across * a * model.omega_n * side
+    seconds = 3 * 2 * math.pi / model.omega_n
+    r, tension = _free_swing(model, offset, velocity, seconds)
+    rest = 0.5 * m * float(velocity @ velocity) + m * g * (rope - math.sqrt(rope**2 - a * a))
+    swing = Swing(rest, tuple(offset), tuple(velocity))
+    floor = bound.floor(model, alpha, swing, 0.0, seconds) + ALLOWANCE
+    assert floor > -math.inf
+    truth = min(_balance_margin(model, alpha, r[i], tension[i]) for i in range(0, len(r), 4))
+    assert floor <= truth + 1e-9, (floor, truth)
+    assert truth - floor < 0.5
+
+
+def test_the_drive_that_cannot_hold_the_boom_gives_no_floor(at60):
+    """A 15 deg swing across the boom: the rope's pull along the slew direction at the tip,
+    9 t x g x sin(15 deg) x 24 m = 548 kN m, could turn the boom against the drive's
+    250 kN m: no bound. Along the boom the same swing pulls no torque: a floor."""
+    _, case, model = at60
+    bound = RestBound.of(model, case)
     m, g, rope = model.load, model.crane.gravity, model.rope_length
-    alpha = math.radians(150.0)
-    for amplitude in (1.0, 3.0, 5.0):
-        energy = m * g * rope * (1 - math.cos(math.radians(amplitude)))
-        floor = bound.floor(model, alpha, energy, 0.0) + ALLOWANCE
-        theta_max = bound.swing_limit(energy, 0.0)
-        e_max = m * g * rope * (1 - math.cos(theta_max))
-        worst = math.inf
-        for _ in range(400):
-            theta = rng.uniform(0, theta_max)
-            t_max = m * g * (3 * math.cos(theta) - 2) + 2 * e_max / rope
-            tension = rng.uniform(m * g * math.cos(theta), t_max)
-            a = alpha + math.radians(rng.uniform(-0.5, 0.5))
-            worst = min(worst, _balance_margin(model, a, theta, rng.uniform(0, 2 * math.pi), tension))
-        assert floor <= worst + 1e-9, (amplitude, floor, worst)
-        assert worst - floor < 0.5  # and it is not a vacuous bound
-    # 15 deg: the rope's sideways pull at the tip, 9 t x g x sin(15 deg) x 24 m = 548 kN m,
-    # could turn the boom against the drive's 250 kN m: no bound
+    alpha, a = math.radians(150.0), rope * math.sin(math.radians(15.0))
     energy = m * g * rope * (1 - math.cos(math.radians(15.0)))
-    assert bound.floor(model, alpha, energy, 0.0) == -math.inf
+    across = Swing(energy, (-a * math.sin(alpha), a * math.cos(alpha)), (0.0, 0.0))
+    assert bound.floor(model, alpha, across, 0.0, 20.0) == -math.inf
+    along = Swing(energy, (a * math.cos(alpha), a * math.sin(alpha)), (0.0, 0.0))
+    assert bound.floor(model, alpha, along, 0.0, 20.0) > 0
 
 
 def test_the_bound_does_not_apply_with_rigging_hoisting_or_wind(at60):

@@ -47,7 +47,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..crane import Crane
-from ..rest_bound import EarlyStop
+from ..rest_bound import EarlyStop, Swing
 from ..slewing import (
     TIP_TILT_DEG,
     SlewCase,
@@ -326,7 +326,7 @@ class BulletWorld:
         rec = np.empty((n_total // every + 1, 15 if double else 12))
         tip_cos = math.cos(math.radians(TIP_TILT_DEG))
         tip_index = None
-        early = EarlyStop(model, case, command, REFINE_MARGIN)
+        early = EarlyStop(model, case, command, REFINE_MARGIN, n_total)
         n = 0
         fz = fx = fy = 0.0
         steps = 0
@@ -348,25 +348,26 @@ class BulletWorld:
                 tip_index = n - 1
                 if case.stop_on_tip:
                     break
-            if tip_index is None and early.decided(k + 1, angle, speed, row[9:12], self.swing_energy):
+            if tip_index is None and early.decided(k + 1, angle, speed, row[9:12], self.swing):
                 result = summarize(_trace(rec[:n], model), command, model, case, "pybullet", None, keep_trace)
                 return early.apply(result, (k + 1) * model.dt)
         return summarize(
             _trace(rec[:n], model), command, model, case, "pybullet", tip_index, keep_trace
         )
 
-    def swing_energy(self) -> float:
-        """The load's swing energy relative to the boom tip, J: kinetic energy of its
-        velocity relative to the tip plus its height above the lowest point of its rope
-        circle, times ``m g`` (one pendulum on a fixed rope)."""
+    def swing(self) -> Swing:
+        """The load's swing relative to the boom tip (one pendulum on a fixed rope): its
+        energy (kinetic, of its velocity relative to the tip, plus ``m g`` times its height
+        above the lowest point of its rope circle), horizontal offset and velocity."""
         c, body, model = self.client, self.body, self.model
         boom = pb.getLinkState(body, 0, computeLinkVelocity=1, physicsClientId=c)
         load = pb.getLinkState(body, 1, computeLinkVelocity=1, physicsClientId=c)
         tip = np.asarray(load[4])
-        tip_velocity = np.asarray(boom[6]) + np.cross(boom[7], tip - np.asarray(boom[0]))
-        relative = np.asarray(load[6]) - tip_velocity
-        height = float(load[0][2] - tip[2]) + model.rope_length
-        return 0.5 * model.load * float(relative @ relative) + model.load * model.crane.gravity * height
+        relative = np.asarray(load[6]) - np.asarray(boom[6]) - np.cross(boom[7], tip - np.asarray(boom[0]))
+        offset = np.asarray(load[0]) - tip
+        energy = 0.5 * model.load * float(relative @ relative) + model.load * model.crane.gravity * (
+            float(offset[2]) + model.rope_length)
+        return Swing(energy, (float(offset[0]), float(offset[1])), (float(relative[0]), float(relative[1])))
 
 
 def record_interval(model: SlewModel, steps: int) -> int:

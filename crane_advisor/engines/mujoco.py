@@ -93,7 +93,7 @@ import numpy as np
 
 from ..crane import Crane
 from ..errors import InputError
-from ..rest_bound import EarlyStop
+from ..rest_bound import EarlyStop, Swing
 from ..slewing import (
     TIP_TILT_DEG,
     SlewCase,
@@ -452,7 +452,7 @@ class MujocoWorld:
         rec = np.empty((n_total // every + 1, 12 if payload < 0 else 15))
         tip_cos = math.cos(math.radians(TIP_TILT_DEG))
         tip_index = None
-        early = EarlyStop(model, case, command, REFINE_MARGIN)
+        early = EarlyStop(model, case, command, REFINE_MARGIN, n_total)
         reaction = np.zeros(3)  # sums of fz, fz x, fz y over the sample interval
         load, tip, sq, sv = self.load_body, self.tip_body, self.slew_q, self.slew_v
         ramp_step = model.ramp * model.dt
@@ -486,15 +486,16 @@ class MujocoWorld:
                 if case.stop_on_tip:
                     break
             if tip_index is None and early.decided(k + 1, float(d.qpos[sq]), float(d.qvel[sv]), (fz, fx, fy),
-                                                    self.swing_energy):
+                                                    self.swing):
                 result = summarize(_trace(rec[:n], model), command, model, case, "mujoco", None, keep_trace)
                 return early.apply(result, (k + 1) * model.dt)
         return summarize(_trace(rec[:n], model), command, model, case, "mujoco", tip_index, keep_trace)
 
-    def swing_energy(self) -> float:
-        """The load's swing energy relative to the boom tip, J (one pendulum on a fixed rope;
-        after ``mj_kinematics``): kinetic energy of its velocity relative to the tip plus
-        ``m g`` times its height above the lowest point of its rope circle."""
+    def swing(self) -> Swing:
+        """The load's swing relative to the boom tip (one pendulum on a fixed rope; after
+        ``mj_kinematics``): its energy (kinetic, of its velocity relative to the tip, plus
+        ``m g`` times its height above the lowest point of its rope circle), horizontal
+        offset and velocity."""
         mj, m, d = self.mj, self.model, self.data
         mj.mj_comPos(m, d)
         jac = np.zeros((3, m.nv))
@@ -503,9 +504,11 @@ class MujocoWorld:
         tip = d.xpos[self.tip_body]
         mj.mj_jac(m, d, jac, None, tip, self.tip_body)
         relative = load_velocity - jac @ d.qvel
+        offset = d.xipos[self.load_body] - tip
         mass = float(m.body_subtreemass[self.load_body])
-        height = float(d.xipos[self.load_body][2] - tip[2]) + float(np.linalg.norm(d.xipos[self.load_body] - tip))
-        return 0.5 * mass * float(relative @ relative) + mass * float(-m.opt.gravity[2]) * height
+        energy = 0.5 * mass * float(relative @ relative) + mass * float(-m.opt.gravity[2]) * (
+            float(offset[2]) + float(np.linalg.norm(offset)))
+        return Swing(energy, (float(offset[0]), float(offset[1])), (float(relative[0]), float(relative[1])))
 
 
 def open_simulator(gui: bool = False) -> MujocoWorld:
