@@ -59,6 +59,15 @@ MUTS = [
  ("ramp ignored by the reduced-order drive, rigged load", "crane_advisor/engines/pendulum.py",
   "    tau_rope = qx * mu1 * (y[1] - qy) - qy * mu1 * (y[0] - qx)\n    target = omega + min(",
   "    tau_rope = qx * mu1 * (y[1] - qy) - qy * mu1 * (y[0] - qx)\n    target = rate + 0 * min("),
+ ("rest bound ignores the rope's sideways pull", "crane_advisor/rest_bound.py",
+  "sideways = np.maximum(np.abs(t_lo), np.abs(t_hi))[:, None] * across", "sideways = 0.0 * across"),
+ ("rest bound trusts any drive to hold the boom", "crane_advisor/rest_bound.py",
+  "if float(t_hi[0]) * min(math.sin(theta_max), reach[-1] / rope) * self.tip_radius >= self.max_torque:",
+  "if False:"),
+ ("rest bound without Airy's precession", "crane_advisor/rest_bound.py",
+  "+ axes[0] * turn) + held)", "+ 0 * turn) + held)"),
+ ("early stop before the target is reached", "crane_advisor/rest_bound.py",
+  "or self.progress < self.reach or", "or"),
 ]
 IGNORE = shutil.ignore_patterns(".venv", ".git", "__pycache__", "*.egg-info", ".mypy_cache", ".ruff_cache",
                                 ".pytest_cache")

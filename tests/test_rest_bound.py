@@ -128,6 +128,29 @@ def test_floor_lies_below_the_free_swing_integrated_apart(at60, amplitude, acros
     assert truth - floor < 0.5
 
 
+def test_reach_covers_the_precessing_ellipse(at60):
+    """An elliptical swing of 15 x 7 deg below the tip at rest, integrated apart over ten
+    periods: the nonlinear pendulum's ellipse turns (Airy), so across its minor axis the
+    load reaches farther than the small-swing ellipse says (checked: the linear reach alone
+    falls short), and the bound's reach, with twice Airy's turn, covers it in every
+    direction."""
+    _, case, model = at60
+    bound = RestBound.of(model, case)
+    rope = model.rope_length
+    a, b = rope * math.sin(math.radians(15.0)), rope * math.sin(math.radians(7.0))
+    offset, velocity = (a, 0.0), (0.0, b * model.omega_n)
+    seconds = 10 * 2 * math.pi / model.omega_n
+    r, _ = _free_swing(model, offset, velocity, seconds)
+    angles = np.linspace(0.0, math.pi, 13)
+    normals = np.column_stack([np.cos(angles), np.sin(angles)])
+    truth = (r[:, :2] @ normals.T).max(axis=0)
+    swing = Swing(0.0, offset, velocity)  # the energy does not enter the reach
+    assert (bound.reach(swing, 0.0, normals, model.omega_n, seconds) >= truth).all()
+    across = normals[6:7]  # the minor axis
+    linear = bound.reach(swing, 0.0, across, model.omega_n, 0.0)[0]  # no time left: no turn
+    assert linear < truth[6]
+
+
 def test_the_drive_that_cannot_hold_the_boom_gives_no_floor(at60):
     """A 15 deg swing across the boom: the rope's pull along the slew direction at the tip,
     9 t x g x sin(15 deg) x 24 m = 548 kN m, could turn the boom against the drive's
