@@ -116,7 +116,8 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
     n_total = simulated_steps(command, model)
     rates = np.zeros(n_total)
     rates[: len(command.rate)] = command.rate
-    masses, points = _rigid_parts(model)
+    parts = _rigid_parts(model)
+    edges = np.column_stack([crane.polygon.normals, crane.polygon.offsets, crane.tipping_inertia()])
     pose = model.pose
     # boom rod's product of inertia in the slewing frame (x along the boom, z up)
     product_xz = -pose.mass * pose.length**2 / 12.0 * math.cos(pose.elevation) * math.sin(pose.elevation)
@@ -124,9 +125,8 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
         out = np.empty((n_total, 13))
         n, tip_index = _integrate(
             rates, model.dt, math.radians(case.start_deg), pose.radius, pose.tip_z, model.rope_length,
-            model.load, crane.gravity, model.slew_inertia, crane.drive.max_torque_n_m, crane.polygon.normals,
-            crane.polygon.offsets, masses, points, crane.tipping_inertia(), product_xz, math.radians(TIP_TILT_DEG),
-            case.stop_on_tip, model.wind_force / model.load, model.ramp * model.dt,
+            model.load, crane.gravity, model.slew_inertia, crane.drive.max_torque_n_m, edges, parts, product_xz,
+            math.radians(TIP_TILT_DEG), case.stop_on_tip, model.wind_force / model.load, model.ramp * model.dt,
             pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2,
             model.hoist_rate, out,
         )
@@ -135,8 +135,7 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
         n, tip_index = _integrate_double(
             rates, model.dt, math.radians(case.start_deg), pose.radius, pose.tip_z, model.rope_length,
             model.rigging_length, model.hook_mass, model.payload, crane.gravity, model.slew_inertia,
-            crane.drive.max_torque_n_m, crane.polygon.normals, crane.polygon.offsets, masses, points,
-            crane.tipping_inertia(), product_xz, math.radians(TIP_TILT_DEG), case.stop_on_tip,
+            crane.drive.max_torque_n_m, edges, parts, product_xz, math.radians(TIP_TILT_DEG), case.stop_on_tip,
             model.wind_force / model.payload, model.ramp * model.dt, pose.mass * pose.length**2 / 12.0,
             math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, out,
         )
@@ -144,24 +143,24 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
     return summarize(trace, command, model, case, "pendulum", tip_index if tip_index >= 0 else None, keep_trace)
 
 
-def _rigid_parts(model: SlewModel) -> tuple[np.ndarray, np.ndarray]:
-    """Point masses (kg) of carrier (fixed frame x, y, z) and slewing parts (slewing
-    frame r, 0, z), m. The rocking inertia adds their parallel-axis terms to the
-    carrier's own inertia; the slewing parts' own inertia about horizontal axes is
-    neglected."""
+def _rigid_parts(model: SlewModel) -> tuple[tuple[float, float, float, float], ...]:
+    """Point masses of carrier, superstructure and boom as (kg, m, m, m): the carrier at
+    (x, y, z) in the fixed frame, the slewing parts at (r, 0, z) in the slewing frame. The
+    rocking inertia adds their parallel-axis terms to the carrier's own inertia; the
+    slewing parts' own inertia about horizontal axes is neglected. A tuple, not an
+    array: the integrators hand it to the step's ground reaction without reference
+    counting."""
     crane, pose = model.crane, model.pose
     s_r, s_z = crane.superstructure_com
-    cx, cy, cz = crane.carrier_com
-    masses = np.array([crane.carrier_mass, crane.superstructure_mass, pose.mass])
-    points = np.array([[cx, cy, cz], [s_r, 0.0, s_z], [pose.com_r, 0.0, pose.com_z]])
-    return masses, points
+    cx, cy, cz = (float(c) for c in crane.carrier_com)
+    return ((crane.carrier_mass, cx, cy, cz), (crane.superstructure_mass, s_r, 0.0, s_z),
+            (pose.mass, pose.com_r, 0.0, pose.com_z))
 
 
 @numba.njit(cache=True)
 def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, height: float, rope: float,
-               load: float, g: float, inertia: float, tau_max: float, normals: np.ndarray, offsets: np.ndarray,
-               masses: np.ndarray, points: np.ndarray, own_inertia: np.ndarray, product_xz: float,
-               tip_tilt: float, stop_on_tip: bool, wind: float, ramp_step: float, rod: float,
+               load: float, g: float, inertia: float, tau_max: float, edges: np.ndarray, parts: tuple,
+               product_xz: float, tip_tilt: float, stop_on_tip: bool, wind: float, ramp_step: float, rod: float,
                cos_elevation: float, disc: float, hoist: float, out: np.ndarray) -> tuple[int, int]:
     """The one-pendulum run (module docstring), the rope ``rope + hoist t`` m long at ``t`` s
     from the slew's start; ``out`` rows: time, slew angle and rate, rope vector, tilt,
@@ -172,8 +171,9 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
     # load at rest below the tip, deflected outward by the wind (atan(f / g))
     lean = math.atan2(wind, g)
     reach = radius + rope * math.sin(lean)
-    px = reach * math.cos(alpha)
-    py = reach * math.sin(alpha)
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    px = reach * ca
+    py = reach * sa
     pz = height - rope * math.cos(lean)
     vx = vy = vz = 0.0
     phi = 0.0
@@ -183,8 +183,8 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
     n = 0
     for k in range(n_total):
         (alpha, omega, px, py, pz, vx, vy, vz, tau, acc, ca, sa, qx, qy, rx, ry, rz, wx, wy,
-         wz) = _advance(alpha, omega, px, py, pz, vx, vy, vz, rates[k], dt, radius, height, rope, load, g, inertia,
-                        tau_max, wind, ramp_step, k * dt, hoist)
+         wz) = _advance(alpha, ca, sa, omega, px, py, pz, vx, vy, vz, rates[k], dt, radius, height, rope, load, g,
+                        inertia, tau_max, wind, ramp_step, k * dt, hoist)
         length = rope + hoist * ((k + 1) * dt)
 
         # ground reaction: gravity and d'Alembert forces of the rigid parts, rope at the tip
@@ -195,8 +195,7 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
         phi, phi_dot, edge, margin, weight, copx, copy = _ground_and_rock(
             omega, acc, ca, sa, qx, qy, lam * rx / length, lam * ry / length, lam * rz / length, height, length,
             load, g,
-            normals, offsets, masses, points, own_inertia, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot,
-            edge)
+            edges, parts, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge)
 
         out[n, 0] = (k + 1) * dt
         out[n, 1] = alpha
@@ -221,27 +220,27 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
 
 @numba.njit(cache=True, inline="always")
 def _ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, qy: float, tx: float, ty: float,
-                     tz: float, height: float, rope: float, load: float, g: float, normals: np.ndarray,
-                     offsets: np.ndarray, masses: np.ndarray, points: np.ndarray, own_inertia: np.ndarray,
-                     product_xz: float, rod: float, cos_elevation: float, disc: float, dt: float, phi: float,
-                     phi_dot: float, edge: int) -> tuple[float, float, int, float, float, float, float]:
+                     tz: float, height: float, rope: float, load: float, g: float, edges: np.ndarray,
+                     parts: tuple, product_xz: float, rod: float, cos_elevation: float, disc: float, dt: float,
+                     phi: float, phi_dot: float, edge: int) -> tuple[float, float, int, float, float, float, float]:
     """The quasi-static ground reaction of one step (module docstring) and the rocking it
     drives: gravity and d'Alembert forces of the rigid parts, and the rope's force
     ``(tx, ty, tz)`` (N) on the tip at ``(qx, qy, height)``, its line pivoting about the
-    load ``rope`` m below. Returns the new tilt, tilt rate and tipping line (-1: standing),
-    the margin (m), the ground reaction's total (N) and its centre of pressure (m)."""
-    n_edges = offsets.shape[0]
+    load ``rope`` m below; ``edges`` rows are the tipping lines' outward normal (x, y),
+    offset (m) and the carrier's own inertia about them (kg m^2), ``parts`` the rigid
+    parts of :func:`_rigid_parts`. Returns the new tilt, tilt rate and tipping line (-1:
+    standing), the margin (m), the ground reaction's total (N) and its centre of pressure (m)."""
+    n_edges = edges.shape[0]
     fz_total = 0.0
     mx = 0.0
     my = 0.0
     lever = 0.0  # sum of vertical load x height: tilting by phi shortens arms by z phi
-    for i in range(masses.shape[0]):
-        m = masses[i]
+    for i in range(3):
+        m, x, y, z = parts[i]
         if i == 0:
-            x, y, z = points[0, 0], points[0, 1], points[0, 2]
             ax = ay = 0.0
         else:
-            r_i, z = points[i, 0], points[i, 2]
+            r_i = x
             x, y = r_i * ca, r_i * sa
             ax = -r_i * omega * omega * ca - r_i * acc * sa
             ay = -r_i * omega * omega * sa + r_i * acc * ca
@@ -269,7 +268,7 @@ def _ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, 
     worst = 1e300
     worst_edge = 0
     for e in range(n_edges):
-        d = offsets[e] - normals[e, 0] * copx - normals[e, 1] * copy
+        d = edges[e, 2] - edges[e, 0] * copx - edges[e, 1] * copy
         if d < worst:
             worst = d
             worst_edge = e
@@ -278,22 +277,22 @@ def _ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, 
     if phi <= 0.0 and worst < 0.0:
         edge = worst_edge
     if edge >= 0:
-        d_e = offsets[edge] - normals[edge, 0] * copx - normals[edge, 1] * copy
+        nx, ny, offset = edges[edge, 0], edges[edge, 1], edges[edge, 2]
+        d_e = offset - nx * copx - ny * copy
         # own inertias about the tipping line: the carrier's, the boom rod's (m L^2/12 about
         # an axis at angle acos(d.t) to it) and the turntable disc's (I/2, horizontal axis)
-        along = cos_elevation * (normals[edge, 0] * sa - normals[edge, 1] * ca)
-        i_e = own_inertia[edge] + rod * (1.0 - along * along) + disc
+        along = cos_elevation * (nx * sa - ny * ca)
+        i_e = edges[edge, 3] + rod * (1.0 - along * along) + disc
         # the load moves with the tip along its rope (nearly vertical): as the crane rocks the
         # rope tension changes by m h phi'', so the load counts at the tip for the rocking
-        h_tip = offsets[edge] - normals[edge, 0] * qx - normals[edge, 1] * qy
+        h_tip = offset - nx * qx - ny * qy
         i_e += load * h_tip * h_tip
-        for i in range(masses.shape[0]):
-            if i == 0:
-                x, y, z = points[0, 0], points[0, 1], points[0, 2]
-            else:
-                x, y, z = points[i, 0] * ca, points[i, 0] * sa, points[i, 2]
-            h = offsets[edge] - normals[edge, 0] * x - normals[edge, 1] * y
-            i_e += masses[i] * (h * h + z * z)
+        for i in range(3):
+            m, x, y, z = parts[i]
+            if i > 0:
+                x, y = x * ca, x * sa
+            h = offset - nx * x - ny * y
+            i_e += m * (h * h + z * z)
         phi_dot += -(weight * d_e - lever * phi) / i_e * dt
         phi = min(phi + phi_dot * dt, 0.5 * math.pi)  # lying on its side: model ends
         if phi <= 0.0:
@@ -309,9 +308,8 @@ def _ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, 
 @numba.njit(cache=True)
 def _integrate_double(rates: np.ndarray, dt: float, alpha0: float, radius: float, height: float, rope: float,
                       rigging: float, hook: float, payload: float, g: float, inertia: float, tau_max: float,
-                      normals: np.ndarray, offsets: np.ndarray, masses: np.ndarray, points: np.ndarray,
-                      own_inertia: np.ndarray, product_xz: float, tip_tilt: float, stop_on_tip: bool, wind: float,
-                      ramp_step: float, rod: float, cos_elevation: float, disc: float,
+                      edges: np.ndarray, parts: tuple, product_xz: float, tip_tilt: float, stop_on_tip: bool,
+                      wind: float, ramp_step: float, rod: float, cos_elevation: float, disc: float,
                       out: np.ndarray) -> tuple[int, int]:
     """:func:`_integrate` for a hook block on the rope with the payload on its rigging
     (module docstring): the same drive, ground reaction and rocking, fed by the rope's
@@ -344,8 +342,8 @@ def _integrate_double(rates: np.ndarray, dt: float, alpha0: float, radius: float
         r1x, r1y, r1z = y[0] - qx, y[1] - qy, y[2] - height
         mu1, _ = _tensions(y, alpha, omega, qddx, qddy, radius, height, rope, rigging, hook, payload, g, wind)
         phi, phi_dot, edge, margin, weight, copx, copy = _ground_and_rock(
-            omega, acc, ca, sa, qx, qy, mu1 * r1x, mu1 * r1y, mu1 * r1z, height, rope, load, g, normals, offsets,
-            masses, points, own_inertia, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge)
+            omega, acc, ca, sa, qx, qy, mu1 * r1x, mu1 * r1y, mu1 * r1z, height, rope, load, g, edges, parts,
+            product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge)
 
         out[n, 0] = (k + 1) * dt
         out[n, 1] = alpha
@@ -472,19 +470,23 @@ def _project(p: np.ndarray, v: np.ndarray, anchor: np.ndarray, anchor_v: np.ndar
 
 
 @numba.njit(cache=True, inline="always")
-def _advance(alpha: float, omega: float, px: float, py: float, pz: float, vx: float, vy: float, vz: float,
-             rate: float, dt: float, radius: float, height: float, rope: float, load: float, g: float,
-             inertia: float, tau_max: float, wind: float, ramp_step: float, t: float, hoist: float) -> tuple:
-    """One step of the drive and the load (module docstring) from ``t`` s after the slew's
-    start, the rope ``rope + hoist t`` m long at time t (its constraint |r|^2 = L^2 adds
-    L L'' + L'^2 = hoist^2 to the multiplier): the drive torque from the rope tension at
-    the step start, RK4 of the load with the tip at constant acceleration, then the
-    projection back onto the rope, its stretching rate set to ``hoist``. Returns the new slew angle and rate, load
-    position and velocity, the torque and acceleration, and the step end's cos/sin of the
-    slew angle, tip position, rope vector and the load's velocity relative to the tip."""
+def _advance(alpha: float, ca: float, sa: float, omega: float, px: float, py: float, pz: float, vx: float,
+             vy: float, vz: float, rate: float, dt: float, radius: float, height: float, rope: float, load: float,
+             g: float, inertia: float, tau_max: float, wind: float, ramp_step: float, t: float, hoist: float) -> tuple:
+    """One step of the drive and the load (module docstring) from slew angle ``alpha``
+    (cos/sin ``ca``, ``sa``) ``t`` s after the slew's start, the rope ``rope + hoist t`` m
+    long at time t (its constraint |r|^2 = L^2 adds L L'' + L'^2 = hoist^2 to the
+    multiplier): the drive torque from the rope tension at the step start, RK4 of the load
+    with the tip at constant acceleration, then the projection back onto the rope, its
+    stretching rate set to ``hoist``. Returns the new slew angle and rate, load position and
+    velocity, the torque and acceleration, and the step end's cos/sin of the slew angle,
+    tip position, rope vector and the load's velocity relative to the tip.
+
+    The tip's angle takes three values over the step (its start, the midpoint of stages 2
+    and 3, its end, which is also stage 4's and the next step's start), so each one's
+    cosine and sine is evaluated once."""
     # rope tension at the step start: lambda = (m/l)(r.(g + f - q'') + |r'|^2 - l'^2)
     length = rope + hoist * t
-    ca, sa = math.cos(alpha), math.sin(alpha)
     qx, qy = radius * ca, radius * sa
     qdx, qdy = -radius * omega * sa, radius * omega * ca
     rx, ry, rz = px - qx, py - qy, pz - height
@@ -502,16 +504,24 @@ def _advance(alpha: float, omega: float, px: float, py: float, pz: float, vx: fl
 
     # RK4 of the load over the step, tip moving with constant acc
     h = 0.5 * dt
-    a1 = _load_accel(px, py, pz, vx, vy, vz, 0.0, alpha, omega, acc, radius, height, rope, g, wind, t, hoist)
+    a_mid = alpha + omega * h + 0.5 * acc * h * h
+    w_mid = omega + acc * h
+    c_mid, s_mid = math.cos(a_mid), math.sin(a_mid)
+    l_mid = rope + hoist * (t + h)
+    alpha_end = alpha + omega * dt + 0.5 * acc * dt * dt
+    omega_end = omega + acc * dt
+    c_end, s_end = math.cos(alpha_end), math.sin(alpha_end)
+    l_end = rope + hoist * (t + dt)
+    a1 = _load_accel(px, py, pz, vx, vy, vz, ca, sa, omega, acc, radius, height, length, g, wind, hoist)
     x2, y2, z2 = px + h * vx, py + h * vy, pz + h * vz
     u2, v2, w2 = vx + h * a1[0], vy + h * a1[1], vz + h * a1[2]
-    a2 = _load_accel(x2, y2, z2, u2, v2, w2, h, alpha, omega, acc, radius, height, rope, g, wind, t, hoist)
+    a2 = _load_accel(x2, y2, z2, u2, v2, w2, c_mid, s_mid, w_mid, acc, radius, height, l_mid, g, wind, hoist)
     x3, y3, z3 = px + h * u2, py + h * v2, pz + h * w2
     u3, v3, w3 = vx + h * a2[0], vy + h * a2[1], vz + h * a2[2]
-    a3 = _load_accel(x3, y3, z3, u3, v3, w3, h, alpha, omega, acc, radius, height, rope, g, wind, t, hoist)
+    a3 = _load_accel(x3, y3, z3, u3, v3, w3, c_mid, s_mid, w_mid, acc, radius, height, l_mid, g, wind, hoist)
     x4, y4, z4 = px + dt * u3, py + dt * v3, pz + dt * w3
     u4, v4, w4 = vx + dt * a3[0], vy + dt * a3[1], vz + dt * a3[2]
-    a4 = _load_accel(x4, y4, z4, u4, v4, w4, dt, alpha, omega, acc, radius, height, rope, g, wind, t, hoist)
+    a4 = _load_accel(x4, y4, z4, u4, v4, w4, c_end, s_end, omega_end, acc, radius, height, l_end, g, wind, hoist)
     sixth = dt / 6.0
     px += sixth * (vx + 2.0 * u2 + 2.0 * u3 + u4)
     py += sixth * (vy + 2.0 * v2 + 2.0 * v3 + v4)
@@ -519,11 +529,8 @@ def _advance(alpha: float, omega: float, px: float, py: float, pz: float, vx: fl
     vx += sixth * (a1[0] + 2.0 * a2[0] + 2.0 * a3[0] + a4[0])
     vy += sixth * (a1[1] + 2.0 * a2[1] + 2.0 * a3[1] + a4[1])
     vz += sixth * (a1[2] + 2.0 * a2[2] + 2.0 * a3[2] + a4[2])
-    alpha = alpha + omega * dt + 0.5 * acc * dt * dt
-    omega = omega + acc * dt
+    alpha, omega, ca, sa, length = alpha_end, omega_end, c_end, s_end, l_end
     # project back onto the rope constraint
-    length = rope + hoist * (t + dt)
-    ca, sa = math.cos(alpha), math.sin(alpha)
     qx, qy = radius * ca, radius * sa
     qdx, qdy = -radius * omega * sa, radius * omega * ca
     rx, ry, rz = px - qx, py - qy, pz - height
@@ -569,23 +576,21 @@ def step_drive_and_load(state: np.ndarray, rate: float, dt: float, radius: float
     ramp_step : float
         The controls' ramp x dt, rad/s (``inf``: none).
     """
-    out = _advance(state[0], state[1], state[2], state[3], state[4], state[5], state[6], state[7], rate, dt,
-                   radius, height, rope, load, g, inertia, tau_max, wind, ramp_step, 0.0, 0.0)
+    alpha = state[0]
+    out = _advance(alpha, math.cos(alpha), math.sin(alpha), state[1], state[2], state[3], state[4], state[5],
+                   state[6], state[7], rate, dt, radius, height, rope, load, g, inertia, tau_max, wind, ramp_step,
+                   0.0, 0.0)
     for i in range(8):
         state[i] = out[i]
 
 
 @numba.njit(cache=True, inline="always")
-def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float, tau: float, alpha: float,
-                omega: float, acc: float, radius: float, height: float, rope: float,
-                g: float, wind: float, t: float, hoist: float) -> tuple[float, float, float]:
-    """Load acceleration (m/s^2) on the rope from a tip moving with constant slew acc,
-    with the wind's acceleration ``wind`` (m/s^2) radially outward along the boom, ``tau``
-    s into a step from ``t`` s, the rope ``rope + hoist t`` m long at time t."""
-    length = rope + hoist * (t + tau)
-    a = alpha + omega * tau + 0.5 * acc * tau * tau
-    w = omega + acc * tau
-    ca, sa = math.cos(a), math.sin(a)
+def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float, ca: float, sa: float,
+                w: float, acc: float, radius: float, height: float, length: float,
+                g: float, wind: float, hoist: float) -> tuple[float, float, float]:
+    """Load acceleration (m/s^2) on a rope ``length`` m long, lengthening at ``hoist`` m/s,
+    from a tip at slew angle cos/sin ``ca``, ``sa``, rate ``w`` and constant slew acc,
+    with the wind's acceleration ``wind`` (m/s^2) radially outward along the boom."""
     qx, qy = radius * ca, radius * sa
     qdx, qdy = -radius * w * sa, radius * w * ca
     qddx = -radius * w * w * ca - radius * acc * sa
