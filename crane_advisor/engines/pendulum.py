@@ -117,6 +117,7 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
     rates = np.zeros(n_total)
     rates[: len(command.rate)] = command.rate
     parts = _rigid_parts(model)
+    static = _static_moments(parts, model)
     edges = np.column_stack([crane.polygon.normals, crane.polygon.offsets, crane.tipping_inertia()])
     pose = model.pose
     # boom rod's product of inertia in the slewing frame (x along the boom, z up)
@@ -125,21 +126,22 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
         out = np.empty((n_total, 13))
         n, tip_index = _integrate(
             rates, model.dt, math.radians(case.start_deg), pose.radius, pose.tip_z, model.rope_length,
-            model.load, crane.gravity, model.slew_inertia, crane.drive.max_torque_n_m, edges, parts, product_xz,
-            math.radians(TIP_TILT_DEG), case.stop_on_tip, model.wind_force / model.load, model.ramp * model.dt,
-            pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2,
-            model.hoist_rate, out,
+            model.load, crane.gravity, model.slew_inertia, crane.drive.max_torque_n_m, edges, parts, static,
+            product_xz, math.radians(TIP_TILT_DEG), case.stop_on_tip, model.wind_force / model.load,
+            model.ramp * model.dt, pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation),
+            0.5 * crane.drive.inertia_kg_m2, model.hoist_rate, out,
         )
     else:
         out = np.empty((n_total, 16))
         n, tip_index = _integrate_double(
             rates, model.dt, math.radians(case.start_deg), pose.radius, pose.tip_z, model.rope_length,
             model.rigging_length, model.hook_mass, model.payload, crane.gravity, model.slew_inertia,
-            crane.drive.max_torque_n_m, edges, parts, product_xz, math.radians(TIP_TILT_DEG), case.stop_on_tip,
+            crane.drive.max_torque_n_m, edges, parts, static, product_xz, math.radians(TIP_TILT_DEG),
+            case.stop_on_tip,
             model.wind_force / model.payload, model.ramp * model.dt, pose.mass * pose.length**2 / 12.0,
             math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, out,
         )
-    trace = _trace(out[:n], model)
+    trace = _trace(out[:n])
     return summarize(trace, command, model, case, "pendulum", tip_index if tip_index >= 0 else None, keep_trace)
 
 
@@ -157,14 +159,25 @@ def _rigid_parts(model: SlewModel) -> tuple[tuple[float, float, float, float], .
             (pose.mass, pose.com_r, 0.0, pose.com_z))
 
 
+def _static_moments(parts: tuple[tuple[float, float, float, float], ...],
+                    model: SlewModel) -> tuple[float, float, float, float]:
+    """The crane of :meth:`~crane_advisor.slewing.SlewModel.static_cog`, at rest with the
+    load plumb below the tip, from its rigid ``parts`` (:func:`_rigid_parts`): the carrier's
+    moment (x, y), the slewing parts' and the load's moment along the boom (kg m) and the
+    total mass (kg). At slew angle alpha its CoG is (carrier + along (cos, sin)) / total."""
+    (carrier, cx, cy, _), (superstructure, s_r, _, _), (boom, b_r, _, _) = parts
+    along = superstructure * s_r + boom * b_r + model.load * model.pose.radius
+    return carrier * cx, carrier * cy, along, carrier + superstructure + boom + model.load
+
+
 @numba.njit(cache=True)
 def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, height: float, rope: float,
                load: float, g: float, inertia: float, tau_max: float, edges: np.ndarray, parts: tuple,
-               product_xz: float, tip_tilt: float, stop_on_tip: bool, wind: float, ramp_step: float, rod: float,
-               cos_elevation: float, disc: float, hoist: float, out: np.ndarray) -> tuple[int, int]:
+               static: tuple, product_xz: float, tip_tilt: float, stop_on_tip: bool, wind: float, ramp_step: float,
+               rod: float, cos_elevation: float, disc: float, hoist: float, out: np.ndarray) -> tuple[int, int]:
     """The one-pendulum run (module docstring), the rope ``rope + hoist t`` m long at ``t`` s
     from the slew's start; ``out`` rows: time, slew angle and rate, rope vector, tilt,
-    margin, torque, ground reaction, its centre of pressure, rope tension."""
+    margin (m) and stability margin, torque, ground reaction, its centre of pressure."""
     n_total = rates.shape[0]
     alpha = alpha0
     omega = 0.0
@@ -192,10 +205,9 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
         qddy = -radius * omega * omega * sa + radius * acc * ca
         lam = load / length * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
                                + wx * wx + wy * wy + wz * wz - hoist * hoist)
-        phi, phi_dot, edge, margin, weight, copx, copy = _ground_and_rock(
+        phi, phi_dot, edge, margin, stability, weight, copx, copy = _ground_and_rock(
             omega, acc, ca, sa, qx, qy, lam * rx / length, lam * ry / length, lam * rz / length, height, length,
-            load, g,
-            edges, parts, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge)
+            load, g, edges, parts, static, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge)
 
         out[n, 0] = (k + 1) * dt
         out[n, 1] = alpha
@@ -205,11 +217,11 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
         out[n, 5] = rz
         out[n, 6] = phi
         out[n, 7] = margin
-        out[n, 8] = tau
-        out[n, 9] = weight
-        out[n, 10] = copx
-        out[n, 11] = copy
-        out[n, 12] = lam
+        out[n, 8] = stability
+        out[n, 9] = tau
+        out[n, 10] = weight
+        out[n, 11] = copx
+        out[n, 12] = copy
         n += 1
         if tip_index < 0 and phi > tip_tilt:
             tip_index = n - 1
@@ -221,15 +233,18 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
 @numba.njit(cache=True, inline="always")
 def _ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, qy: float, tx: float, ty: float,
                      tz: float, height: float, rope: float, load: float, g: float, edges: np.ndarray,
-                     parts: tuple, product_xz: float, rod: float, cos_elevation: float, disc: float, dt: float,
-                     phi: float, phi_dot: float, edge: int) -> tuple[float, float, int, float, float, float, float]:
+                     parts: tuple, static: tuple, product_xz: float, rod: float, cos_elevation: float,
+                     disc: float, dt: float, phi: float, phi_dot: float,
+                     edge: int) -> tuple[float, float, int, float, float, float, float, float]:
     """The quasi-static ground reaction of one step (module docstring) and the rocking it
     drives: gravity and d'Alembert forces of the rigid parts, and the rope's force
     ``(tx, ty, tz)`` (N) on the tip at ``(qx, qy, height)``, its line pivoting about the
     load ``rope`` m below; ``edges`` rows are the tipping lines' outward normal (x, y),
     offset (m) and the carrier's own inertia about them (kg m^2), ``parts`` the rigid
-    parts of :func:`_rigid_parts`. Returns the new tilt, tilt rate and tipping line (-1:
-    standing), the margin (m), the ground reaction's total (N) and its centre of pressure (m)."""
+    parts of :func:`_rigid_parts` and ``static`` the crane at rest of :func:`_static_moments`.
+    Returns the new tilt, tilt rate and tipping line (-1: standing), the margin (m), the
+    stability margin (the margin over the crane's at rest at this slew angle), the ground
+    reaction's total (N) and its centre of pressure (m)."""
     n_edges = edges.shape[0]
     fz_total = 0.0
     mx = 0.0
@@ -265,13 +280,17 @@ def _ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, 
     weight = -fz_total
     copx = -my / fz_total
     copy = mx / fz_total
+    carrier_x, carrier_y, along, total = static
+    static_x, static_y = (carrier_x + along * ca) / total, (carrier_y + along * sa) / total
     worst = 1e300
     worst_edge = 0
+    at_rest = 1e300
     for e in range(n_edges):
         d = edges[e, 2] - edges[e, 0] * copx - edges[e, 1] * copy
         if d < worst:
             worst = d
             worst_edge = e
+        at_rest = min(at_rest, edges[e, 2] - edges[e, 0] * static_x - edges[e, 1] * static_y)
 
     # rocking about a tipping line once the CoP would leave the polygon
     if phi <= 0.0 and worst < 0.0:
@@ -302,13 +321,14 @@ def _ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, 
     margin = worst if worst > 0.0 else 0.0
     if phi > 0.0:
         margin = 0.0
-    return phi, phi_dot, edge, margin, weight, copx, copy
+    return phi, phi_dot, edge, margin, margin / at_rest, weight, copx, copy
 
 
 @numba.njit(cache=True)
 def _integrate_double(rates: np.ndarray, dt: float, alpha0: float, radius: float, height: float, rope: float,
                       rigging: float, hook: float, payload: float, g: float, inertia: float, tau_max: float,
-                      edges: np.ndarray, parts: tuple, product_xz: float, tip_tilt: float, stop_on_tip: bool,
+                      edges: np.ndarray, parts: tuple, static: tuple, product_xz: float, tip_tilt: float,
+                      stop_on_tip: bool,
                       wind: float, ramp_step: float, rod: float, cos_elevation: float, disc: float,
                       out: np.ndarray) -> tuple[int, int]:
     """:func:`_integrate` for a hook block on the rope with the payload on its rigging
@@ -341,9 +361,9 @@ def _integrate_double(rates: np.ndarray, dt: float, alpha0: float, radius: float
         qddy = -radius * omega * omega * sa + radius * acc * ca
         r1x, r1y, r1z = y[0] - qx, y[1] - qy, y[2] - height
         mu1, _ = _tensions(y, alpha, omega, qddx, qddy, radius, height, rope, rigging, hook, payload, g, wind)
-        phi, phi_dot, edge, margin, weight, copx, copy = _ground_and_rock(
+        phi, phi_dot, edge, margin, stability, weight, copx, copy = _ground_and_rock(
             omega, acc, ca, sa, qx, qy, mu1 * r1x, mu1 * r1y, mu1 * r1z, height, rope, load, g, edges, parts,
-            product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge)
+            static, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge)
 
         out[n, 0] = (k + 1) * dt
         out[n, 1] = alpha
@@ -353,11 +373,11 @@ def _integrate_double(rates: np.ndarray, dt: float, alpha0: float, radius: float
         out[n, 5] = r1z
         out[n, 6] = phi
         out[n, 7] = margin
-        out[n, 8] = tau
-        out[n, 9] = weight
-        out[n, 10] = copx
-        out[n, 11] = copy
-        out[n, 12] = mu1 * rope
+        out[n, 8] = stability
+        out[n, 9] = tau
+        out[n, 10] = weight
+        out[n, 11] = copx
+        out[n, 12] = copy
         out[n, 13] = y[6] - y[0]
         out[n, 14] = y[7] - y[1]
         out[n, 15] = y[8] - y[2]
@@ -604,13 +624,12 @@ def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float
     return (fx - k * rx, fy - k * ry, -g - k * rz)
 
 
-def _trace(out: np.ndarray, model: SlewModel) -> Trace:
+def _trace(out: np.ndarray) -> Trace:
     alpha = out[:, 1]
     tangential, radial, total = swing_components(out[:, 3:6], alpha)
-    margin = out[:, 7]
     payload = swing_components(out[:, 13:16], alpha)[2] if out.shape[1] > 13 else None
     return Trace(
         time=out[:, 0], slew_angle=alpha, slew_rate=out[:, 2], swing_tangential=tangential, swing_radial=radial,
-        swing=total, carrier_tilt=out[:, 6], margin_m=margin, stability_margin=margin / model.static_margin(alpha),
-        drive_torque=out[:, 8], vertical_force=out[:, 9], cop=out[:, 10:12], payload_swing=payload,
+        swing=total, carrier_tilt=out[:, 6], margin_m=out[:, 7], stability_margin=out[:, 8], drive_torque=out[:, 9],
+        vertical_force=out[:, 10], cop=out[:, 11:13], payload_swing=payload,
     )
