@@ -731,8 +731,9 @@ def summarize(trace: Trace, command: SlewCommand, model: SlewModel, case: SlewCa
     _require_finite(trace)
     t = trace.time
     end_of_command = command.time[-1] + command.dt
-    peak_rate = float(np.max(np.abs(trace.slew_rate)))
-    moving = np.nonzero(np.abs(trace.slew_rate) > 0.01 * max(peak_rate, 1e-12))[0]
+    speed = np.abs(trace.slew_rate)
+    peak_rate = float(speed.max())
+    moving = np.nonzero(speed > 0.01 * max(peak_rate, 1e-12))[0]
     completion = None
     if tip_index is None and len(moving):
         last = moving[-1]
@@ -799,9 +800,11 @@ def summarize(trace: Trace, command: SlewCommand, model: SlewModel, case: SlewCa
 def _peak_acceleration(trace: Trace) -> float:
     """Largest |slew acceleration| of ``trace``, deg/s^2, between its recorded samples
     (from rest at t = 0, when the slew starts)."""
-    rates = np.concatenate([[0.0], trace.slew_rate])
-    times = np.concatenate([[0.0], trace.time])
-    return float(np.degrees(np.max(np.abs(np.diff(rates)) / np.diff(times))))
+    rates, times = trace.slew_rate, trace.time
+    peak = np.abs(rates[0]) / times[0]  # the first sample's, from rest
+    if len(rates) > 1:
+        peak = np.maximum(peak, (np.abs(rates[1:] - rates[:-1]) / (times[1:] - times[:-1])).max())
+    return float(np.degrees(peak))
 
 
 def _reached(trace: Trace, start_deg: float, target_deg: float) -> bool:
@@ -809,17 +812,21 @@ def _reached(trace: Trace, start_deg: float, target_deg: float) -> bool:
     towards it, not where it rests afterwards (PyBullet's velocity servo, stopped, lets the
     boom creep at about 0.01 deg/s under the swinging load)."""
     direction = math.copysign(1.0, target_deg - start_deg)
-    progress = direction * (np.degrees(trace.slew_angle) - start_deg)
-    return bool(progress.max() >= abs(target_deg - start_deg) - TARGET_TOL_DEG)
+    # degrees and the subtraction keep the order: the farthest angle makes the most progress
+    farthest = trace.slew_angle.max() if direction > 0 else trace.slew_angle.min()
+    progress = direction * (math.degrees(float(farthest)) - start_deg)
+    return progress >= abs(target_deg - start_deg) - TARGET_TOL_DEG
 
 
 def _require_finite(trace: Trace) -> None:
     """SimulationError naming the first quantity of ``trace`` that is NaN or infinite."""
-    for name in ("slew_angle", "slew_rate", "swing", "carrier_tilt", "margin_m", "stability_margin",
-                 "drive_torque", "vertical_force", "cop", "payload_swing"):
-        if getattr(trace, name) is None:
-            continue
-        values = np.asarray(getattr(trace, name))
+    quantities = [(name, np.asarray(values)) for name in (
+        "slew_angle", "slew_rate", "swing", "carrier_tilt", "margin_m", "stability_margin", "drive_torque",
+        "vertical_force", "cop", "payload_swing") if (values := getattr(trace, name)) is not None]
+    # one sum over them all is finite when every value is (one that overflows is looked at below)
+    if math.isfinite(np.concatenate([values.ravel() for _, values in quantities]).sum()):
+        return
+    for name, values in quantities:
         bad = ~np.isfinite(values)
         if bad.any():
             row = int(np.nonzero(bad.reshape(len(values), -1).any(axis=1))[0][0])
