@@ -53,6 +53,7 @@ import numpy as np
 
 from ..crane import Crane
 from ..slewing import (
+    LIFT_OFF_M,
     TIP_TILT_DEG,
     SlewCase,
     SlewModel,
@@ -66,6 +67,10 @@ from ..slewing import (
 )
 
 __all__ = ["PendulumModel", "open_simulator", "simulate_pendulum", "step_drive_and_load"]
+
+#: Samples per period of the fastest swing mode a result without a kept trace is computed
+#: from, as the PyBullet engine records them (peak swing resolved to 1 - cos(pi / 64) = 0.12 %).
+SAMPLES_PER_PERIOD = 64
 
 
 class PendulumModel:
@@ -105,7 +110,12 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
     case : SlewCase
         The slew.
     keep_trace : bool
-        Keep the time histories in the result.
+        Keep the time histories in the result, every step. Without them the metrics are
+        computed from the steps :func:`_select` keeps: :data:`SAMPLES_PER_PERIOD` samples per
+        period of the fastest swing mode, and the steps at which the margins, the lift-off,
+        the drive's torque, rate and acceleration, the tilt and the slew's progress take the
+        values the metrics report (the same as from every step; the swing metrics and the
+        completion are resolved by the samples).
 
     Returns
     -------
@@ -141,8 +151,81 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
             model.wind_force / model.payload, model.ramp * model.dt, pose.mass * pose.length**2 / 12.0,
             math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, out,
         )
+    if not keep_trace:
+        n, tip_index = _select(out, n, tip_index, _record_interval(model, n_total),
+                               math.copysign(1.0, command.target_angle))
     trace = _trace(out[:n])
     return summarize(trace, command, model, case, "pendulum", tip_index if tip_index >= 0 else None, keep_trace)
+
+
+def _record_interval(model: SlewModel, steps: int) -> int:
+    """Steps between samples without a kept trace: at least :data:`SAMPLES_PER_PERIOD` per
+    swing period, with rigging per period of the faster second mode, while hoisting of the
+    shortest rope over the ``steps`` simulated. The PyBullet engine's rule
+    (:func:`crane_advisor.engines.bullet.record_interval`), here so that this engine runs
+    without pybullet."""
+    period = 2 * math.pi / (model.omega_n if model.omega_2 is None else model.omega_2)
+    period *= math.sqrt(min(1.0, float(model.rope_at(steps * model.dt)) / model.rope_length))
+    return max(1, int(period / (SAMPLES_PER_PERIOD * model.dt)))
+
+
+@numba.njit(cache=True)
+def _select(out: np.ndarray, n: int, tip_index: int, every: int, direction: float) -> tuple[int, int]:
+    """The ``n`` rows of ``out`` (an integrator's, one per step, tip-over at row
+    ``tip_index``, -1: none) compacted in place, in time order, to the rows a result needs:
+    every ``every``-th step, the last and the tip-over; and the steps at which the metrics
+    that are a step's extreme take it (:func:`~crane_advisor.slewing.summarize`'s first
+    occurrence): the least stability margin, the least margin (m) while standing, the first
+    lift-off, the largest drive torque, slew rate, tilt and progress in the slew's
+    ``direction`` (+-1), and the largest slew acceleration with the step before it. With a
+    value that is not finite every row stays, so that the error names the first: the state
+    carries one to the last row, the step's ground reaction and torque (columns 7-12) are
+    looked at in every row. Returns the rows and the tip-over's row."""
+    for j in range(out.shape[1]):
+        if not math.isfinite(out[n - 1, j]):
+            return n, tip_index
+    keep = np.zeros(n, dtype=np.bool_)
+    top_torque = top_rate = top_tilt = top_progress = top_acceleration = -math.inf
+    least = standing = math.inf
+    at_torque = at_rate = at_tilt = at_progress = at_acceleration = at_least = at_standing = at_lift = -1
+    rate_before = time_before = 0.0  # at rest at the start, as summarize takes it
+    for i in range(n):
+        time, rate, tilt, margin, stability, torque = out[i, 0], out[i, 2], out[i, 6], out[i, 7], out[i, 8], out[i, 9]
+        if not math.isfinite(margin + stability + torque + out[i, 10] + out[i, 11] + out[i, 12]):
+            return n, tip_index
+        acceleration = abs(rate - rate_before) / (time - time_before)
+        rate_before, time_before = rate, time
+        if abs(torque) > top_torque:
+            top_torque, at_torque = abs(torque), i
+        if abs(rate) > top_rate:
+            top_rate, at_rate = abs(rate), i
+        if tilt > top_tilt:
+            top_tilt, at_tilt = tilt, i
+        if direction * out[i, 1] > top_progress:
+            top_progress, at_progress = direction * out[i, 1], i
+        if acceleration > top_acceleration:
+            top_acceleration, at_acceleration = acceleration, i
+        if stability < least:
+            least, at_least = stability, i
+        if 0.0 < margin < standing:
+            standing, at_standing = margin, i
+        if at_lift < 0 and margin <= LIFT_OFF_M:
+            at_lift = i
+    keep[every - 1::every] = True
+    keep[n - 1] = True
+    # the acceleration is the change from the step before
+    for i in (tip_index, at_torque, at_rate, at_tilt, at_progress, at_acceleration, at_acceleration - 1, at_least,
+              at_standing, at_lift):
+        if i >= 0:
+            keep[i] = True
+    rows = 0
+    for i in range(n):
+        if keep[i]:
+            if i == tip_index:
+                tip_index = rows
+            out[rows] = out[i]
+            rows += 1
+    return rows, tip_index
 
 
 def _rigid_parts(model: SlewModel) -> tuple[tuple[float, float, float, float], ...]:
