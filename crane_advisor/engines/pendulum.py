@@ -47,6 +47,7 @@ Physics, per step dt:
 from __future__ import annotations
 
 import math
+import weakref
 
 import numba
 import numpy as np
@@ -71,6 +72,8 @@ __all__ = ["PendulumModel", "open_simulator", "simulate_pendulum", "step_drive_a
 #: Samples per period of the fastest swing mode a result without a kept trace is computed
 #: from, as the PyBullet engine records them (peak swing resolved to 1 - cos(pi / 64) = 0.12 %).
 SAMPLES_PER_PERIOD = 64
+
+_TIPPING_LINES: "weakref.WeakKeyDictionary[Crane, np.ndarray]" = weakref.WeakKeyDictionary()
 
 
 class PendulumModel:
@@ -128,7 +131,7 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
     rates[: len(command.rate)] = command.rate
     parts = _rigid_parts(model)
     static = _static_moments(parts, model)
-    edges = np.column_stack([crane.polygon.normals, crane.polygon.offsets, crane.tipping_inertia()])
+    edges = _tipping_lines(crane)
     pose = model.pose
     # boom rod's product of inertia in the slewing frame (x along the boom, z up)
     product_xz = -pose.mass * pose.length**2 / 12.0 * math.cos(pose.elevation) * math.sin(pose.elevation)
@@ -226,6 +229,17 @@ def _select(out: np.ndarray, n: int, tip_index: int, every: int, direction: floa
             out[rows] = out[i]
             rows += 1
     return rows, tip_index
+
+
+def _tipping_lines(crane: Crane) -> np.ndarray:
+    """The tipping lines of ``crane`` as the ground reaction reads them, one row each: outward
+    normal (x, y), offset (m) and the carrier's own inertia about the line (kg m^2); built
+    once per crane, since a scan runs many slews on one."""
+    lines = _TIPPING_LINES.get(crane)
+    if lines is None:
+        lines = np.column_stack([crane.polygon.normals, crane.polygon.offsets, crane.tipping_inertia()])
+        _TIPPING_LINES[crane] = lines
+    return lines
 
 
 def _rigid_parts(model: SlewModel) -> tuple[tuple[float, float, float, float], ...]:
@@ -587,7 +601,10 @@ def _advance(alpha: float, ca: float, sa: float, omega: float, px: float, py: fl
 
     The tip's angle takes three values over the step (its start, the midpoint of stages 2
     and 3, its end, which is also stage 4's and the next step's start), so each one's
-    cosine and sine is evaluated once."""
+    cosine and sine is evaluated once, the midpoint's from the start's (:func:`_turned`);
+    and the state is divided by nothing but the square root of the projection: by the
+    step's constants (its rope lengths, dt, the inertia) it is multiplied with their
+    reciprocals, which do not wait for the state."""
     # rope tension at the step start: lambda = (m/l)(r.(g + f - q'') + |r'|^2 - l'^2)
     length = rope + hoist * t
     qx, qy = radius * ca, radius * sa
@@ -598,18 +615,17 @@ def _advance(alpha: float, ca: float, sa: float, omega: float, px: float, py: fl
     qddx, qddy = -radius * omega * omega * ca, -radius * omega * omega * sa
     lam = load / length * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
                            + wx * wx + wy * wy + wz * wz - hoist * hoist)
-    fx, fy = lam * rx / length, lam * ry / length
+    fx, fy = lam * rx * (1.0 / length), lam * ry * (1.0 / length)
     tau_rope = qx * fy - qy * fx
     target = omega + min(max(rate - omega, -ramp_step), ramp_step)  # the controls' ramp
-    needed = inertia * (target - omega) / dt - tau_rope
+    needed = inertia * (target - omega) * (1.0 / dt) - tau_rope
     tau = min(max(needed, -tau_max), tau_max)
-    acc = (tau + tau_rope) / inertia
+    acc = (tau + tau_rope) * (1.0 / inertia)
 
     # RK4 of the load over the step, tip moving with constant acc
     h = 0.5 * dt
-    a_mid = alpha + omega * h + 0.5 * acc * h * h
     w_mid = omega + acc * h
-    c_mid, s_mid = math.cos(a_mid), math.sin(a_mid)
+    c_mid, s_mid = _turned(alpha, ca, sa, omega * h + 0.5 * acc * h * h)
     l_mid = rope + hoist * (t + h)
     alpha_end = alpha + omega * dt + 0.5 * acc * dt * dt
     omega_end = omega + acc * dt
@@ -640,12 +656,26 @@ def _advance(alpha: float, ca: float, sa: float, omega: float, px: float, py: fl
     scale = length / math.sqrt(rx * rx + ry * ry + rz * rz)
     rx, ry, rz = rx * scale, ry * scale, rz * scale
     wx, wy, wz = vx - qdx, vy - qdy, vz
-    radial = (wx * rx + wy * ry + wz * rz) / (length * length)
+    radial = (wx * rx + wy * ry + wz * rz) * (1.0 / (length * length))
     stretch = hoist / length
     wx, wy, wz = wx - radial * rx + stretch * rx, wy - radial * ry + stretch * ry, wz - radial * rz + stretch * rz
     px, py, pz = qx + rx, qy + ry, height + rz
     vx, vy, vz = qdx + wx, qdy + wy, wz
     return alpha, omega, px, py, pz, vx, vy, vz, tau, acc, ca, sa, qx, qy, rx, ry, rz, wx, wy, wz
+
+
+@numba.njit(cache=True, inline="always")
+def _turned(alpha: float, c: float, s: float, d: float) -> tuple[float, float]:
+    """Cosine and sine of ``alpha + d`` (rad) from ``alpha``'s, ``c`` and ``s``: by the angle
+    sum, ``d``'s own from their Taylor series up to d^7 (the next terms are below 3e-21 for
+    |d| <= 0.01 rad, more than the slew turns in half a step that resolves the swing), which
+    need not wait for a library call; for a larger ``d``, the library's."""
+    if abs(d) > 0.01:
+        return math.cos(alpha + d), math.sin(alpha + d)
+    d2 = d * d
+    cos_d = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)))
+    sin_d = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))))
+    return c * cos_d - s * sin_d, s * cos_d + c * sin_d
 
 
 @numba.njit(cache=True)
@@ -703,16 +733,18 @@ def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float
     fx, fy = wind * ca, wind * sa
     # tension per unit mass over rope length: (r.(g + f - q'') + |r'|^2 - l'^2) / l^2
     k = ((rx * (fx - qddx) + ry * (fy - qddy) + rz * (-g) + wx * wx + wy * wy + wz * wz - hoist * hoist)
-         / (length * length))
+         * (1.0 / (length * length)))
     return (fx - k * rx, fy - k * ry, -g - k * rz)
 
 
 def _trace(out: np.ndarray) -> Trace:
-    alpha = out[:, 1]
-    tangential, radial, total = swing_components(out[:, 3:6], alpha)
-    payload = swing_components(out[:, 13:16], alpha)[2] if out.shape[1] > 13 else None
+    """The trace of the integrator's rows ``out``, each quantity's history contiguous."""
+    columns = np.ascontiguousarray(out.T)
+    alpha = columns[1]
+    tangential, radial, total = swing_components(columns[3:6].T, alpha)
+    payload = swing_components(columns[13:16].T, alpha)[2] if len(columns) > 13 else None
     return Trace(
-        time=out[:, 0], slew_angle=alpha, slew_rate=out[:, 2], swing_tangential=tangential, swing_radial=radial,
-        swing=total, carrier_tilt=out[:, 6], margin_m=out[:, 7], stability_margin=out[:, 8], drive_torque=out[:, 9],
-        vertical_force=out[:, 10], cop=out[:, 11:13], payload_swing=payload,
+        time=columns[0], slew_angle=alpha, slew_rate=columns[2], swing_tangential=tangential, swing_radial=radial,
+        swing=total, carrier_tilt=columns[6], margin_m=columns[7], stability_margin=columns[8],
+        drive_torque=columns[9], vertical_force=columns[10], cop=columns[11:13].T, payload_swing=payload,
     )
