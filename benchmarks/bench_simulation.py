@@ -1,9 +1,11 @@
 """Simulation throughput: the PyBullet engine against a bare stepSimulation loop of
 the same model, and the reduced-order engine against PyBullet, per slew.
 
-    python benchmarks/bench_simulation.py [--repeats 5]
+    python benchmarks/bench_simulation.py [--repeats 5] [--pendulum-repeats 200]
 
-Prints steps per second (best of the repeats) and the ratios.
+Prints steps per second (best of the repeats) and the ratios, and the reduced-order
+engine's speed-up per slew over the PyBullet engine (best of its own repeats: a slew of
+under a millisecond needs more of them than PyBullet's to see past the machine's noise).
 """
 
 from __future__ import annotations
@@ -38,8 +40,10 @@ def best(fn, repeats):
     return min(times), statistics.median(times), out
 
 
-def measure(world: BulletWorld, label: str, crane: Crane, case: SlewCase, repeats: int) -> None:
-    """Time one case: the engine, the bare loops and the reduced-order engine; print a row."""
+def measure(world: BulletWorld, label: str, crane: Crane, case: SlewCase, repeats: int,
+            pendulum_repeats: int) -> float:
+    """Time one case: the engine, the bare loops and the reduced-order engine; print a row
+    and return the reduced-order engine's speed-up."""
     model = slew_model(crane, case)
     rates = build_command(case, model).rate.tolist()
     n = len(rates) + int(math.ceil(model.settle_time / model.dt))
@@ -68,23 +72,27 @@ def measure(world: BulletWorld, label: str, crane: Crane, case: SlewCase, repeat
     t_engine, _, _ = best(engine, repeats)
     t_slew, _, _ = best(bare_slew, repeats)
     t_rest, _, _ = best(bare_rest, repeats)
-    t_pend, _, _ = best(lambda: simulate_pendulum(crane, case), max(repeats, 20))
+    t_pend, _, _ = best(lambda: simulate_pendulum(crane, case), pendulum_repeats)
     print(f"{label:24} {steps:>6} {steps / t_engine:>15,.0f} {steps / t_slew:>16,.0f} {t_slew / t_engine:>6.2f}"
-          f" {steps / t_rest:>14,.0f} {t_rest / t_engine:>6.2f} {1e3 * t_engine:>12.1f} {1e3 * t_pend:>12.2f}"
+          f" {steps / t_rest:>14,.0f} {t_rest / t_engine:>6.2f} {1e3 * t_engine:>12.1f} {1e3 * t_pend:>12.3f}"
           f" {t_engine / t_pend:>8.0f}x")
+    return t_engine / t_pend
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--pendulum-repeats", type=int, default=200)
     args = parser.parse_args()
     world = BulletWorld()
     print(f"{'case':24} {'steps':>6} {'engine steps/s':>15} {'bare, same slew':>16} {'ratio':>6}"
           f" {'bare, at rest':>14} {'ratio':>6} {'pybullet ms':>12} {'pendulum ms':>12} {'speed-up':>9}")
+    speedups = []
     for label, spec_name, case in CASES:
         crane = Crane.from_spec(load_spec(ROOT / "crane_specs" / spec_name))
-        measure(world, label, crane, case, args.repeats)
+        speedups.append(measure(world, label, crane, case, args.repeats, args.pendulum_repeats))
     world.close()
+    print(f"reduced-order engine per slew: {min(speedups):.0f}x to {max(speedups):.0f}x faster than PyBullet")
 
 
 if __name__ == "__main__":

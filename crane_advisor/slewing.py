@@ -823,8 +823,7 @@ def _require_finite(trace: Trace) -> None:
     quantities = [(name, np.asarray(values)) for name in (
         "slew_angle", "slew_rate", "swing", "carrier_tilt", "margin_m", "stability_margin", "drive_torque",
         "vertical_force", "cop", "payload_swing") if (values := getattr(trace, name)) is not None]
-    # one sum over them all is finite when every value is (one that overflows is looked at below)
-    if math.isfinite(np.concatenate([values.ravel() for _, values in quantities]).sum()):
+    if np.isfinite(np.concatenate([values.ravel() for _, values in quantities])).all():  # one pass over all
         return
     for name, values in quantities:
         bad = ~np.isfinite(values)

@@ -11,9 +11,10 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from crane_advisor import Crane, load_spec, parse_spec
+from crane_advisor.engines import pendulum as pm
 from crane_advisor.engines.bullet import BulletWorld
 from crane_advisor.engines.pendulum import simulate_pendulum
-from crane_advisor.slewing import SlewCase, build_command, slew_model
+from crane_advisor.slewing import SlewCase, build_command, simulated_steps, slew_model
 
 from .conftest import FULL, LAB, spec_data
 
@@ -148,3 +149,136 @@ def test_engines_agree(path, case, world):
         completion = bullet.completion_time_s
         assert pendulum.completion_time_s == pytest.approx(completion, abs=0.05 * completion)
         assert pendulum.min_stability_margin == pytest.approx(bullet.min_stability_margin, abs=0.05)
+
+
+
+# Without a kept trace the engine computes the metrics from the rows _select keeps. Cases with
+# every verdict: standing and tipping (stopping there or not), shaped and unshaped, a lift-off,
+# hoisting, wind and the slew backwards, rigging (a double pendulum), and the full-size crane.
+SPARSE = [
+    (LAB, {}, SlewCase(0.9144, 0.7, 0.5, 15.0, command="unshaped")),
+    (LAB, {}, SlewCase(0.9144, 0.7, 0.5, 90.0, command="shaped")),
+    (LAB, {}, SlewCase(0.9144, 0.6, 0.6, 60.0, command="unshaped")),
+    (LAB, {}, SlewCase(0.9144, 0.5, 1.2, 35.0, command="unshaped", stop_on_tip=False)),
+    (LAB, {}, SlewCase(0.9144, 0.6, 0.6, 20.0, hoist_rate_m_s=-0.05)),
+    (LAB, {}, SlewCase(0.9144, 0.6, 0.6, 20.0, wind_force_n=0.5, start_deg=180.0, end_deg=60.0)),
+    (LAB, {"rope_length": 0.35, "rigging_length": 0.2, "hook_mass": 0.3}, SlewCase(0.9144, 0.5, 0.5, 30.0)),
+    (FULL, {}, SlewCase(41.0, 24.0, 9000.0, 6.6, command="unshaped")),
+]
+#: Metrics that are one step's extreme or a verdict, and what follows from the case alone.
+EXACT = ("tipped", "tip_time_s", "min_stability_margin", "min_margin_m", "min_margin_time_s", "max_carrier_tilt_deg",
+         "lift_off_time_s", "peak_pad_reaction_n", "peak_drive_torque_n_m", "peak_slew_rate_deg_s",
+         "peak_slew_acceleration_deg_s2", "final_slew_angle_deg", "reached_target", "followed_command",
+         "exceeds_drive_max", "final_rope_length_m")
+SWINGS = ("peak_swing_deg", "peak_swing_tangential_deg", "peak_swing_radial_deg", "peak_payload_swing_deg")
+
+
+@pytest.mark.parametrize("path, hoist, case", SPARSE,
+                         ids=[f"{p.stem}-{c.command}-{c.speed_deg_s}-{i}" for i, (p, _, c) in enumerate(SPARSE)])
+def test_a_result_without_its_trace_is_the_full_traces(path, hoist, case):
+    crane = Crane.from_spec(load_spec(path))
+    crane = crane.with_hoist(**hoist) if hoist else crane
+    full = simulate_pendulum(crane, case, keep_trace=True)
+    sparse = simulate_pendulum(crane, case)
+    model = slew_model(crane, case)
+    assert sparse.trace is None
+    assert full.tipped or len(full.trace.time) == simulated_steps(build_command(case, model), model)  # every step
+    for name in EXACT:
+        assert getattr(sparse, name) == getattr(full, name), name
+    # a sample every 1/64 of the fastest period or less: within pi / 64 of a sinusoid's peak
+    for name in SWINGS:
+        assert getattr(full, name) * math.cos(math.pi / 64) <= getattr(sparse, name) <= getattr(full, name), name
+    if full.completion_time_s is None:
+        assert sparse.completion_time_s is None and sparse.residual_swing_deg is None
+    else:
+        period = 2 * math.pi / (full.omega_n_rad_s if full.omega_2_rad_s is None else full.omega_2_rad_s)
+        assert full.completion_time_s <= sparse.completion_time_s <= full.completion_time_s + period / 64
+        assert sparse.residual_swing_deg <= full.residual_swing_deg
+
+
+def made_up_rows() -> np.ndarray:
+    """100 integrator rows (time, slew angle, rate, rope, tilt, margin, stability margin,
+    torque, ground reaction, CoP) 0.01 s apart, each extreme at a step between the samples
+    of every 10th: the farthest angle at 62, the fastest rate at 25 (and the largest
+    acceleration, from step 24), the largest torque at 33, the least stability margin at 47,
+    the least margin while standing at 51, a lift-off from 55, the largest tilt at 88."""
+    out = np.zeros((100, 13))
+    out[:, 0] = 0.01 * np.arange(1, 101)
+    out[:, 1] = np.linspace(0.0, 1.0, 100)
+    out[62, 1] = 2.0
+    out[:, 2] = 0.001 * np.arange(100)
+    out[25, 2] = 0.2  # 17.6 rad/s^2 from step 24, 17.4 to step 26; 0.1 elsewhere
+    out[:, 7], out[:, 8] = 0.5, 0.9
+    out[51, 7] = 0.1
+    out[55:57, 7] = 0.0
+    out[47, 8] = 0.2
+    out[33, 9] = -3.0
+    out[88, 6] = 0.01
+    return out
+
+
+def test_the_rows_kept_are_the_samples_and_each_extreme():
+    out = made_up_rows()
+    rows, tip = pm._select(out, 100, 88, 10, 1.0)
+    kept = np.rint(out[:rows, 0] / 0.01).astype(int) - 1
+    expected = sorted({*range(9, 100, 10), 24, 25, 33, 47, 51, 55, 62, 88})
+    assert kept.tolist() == expected and tip == expected.index(88)
+    backwards = made_up_rows()
+    backwards[:, 1] *= -1.0
+    backwards[30, 1] = 1.0  # slewing backwards, the farthest is the least angle: 62 again, not 30
+    rows, _ = pm._select(backwards, 100, -1, 10, -1.0)
+    assert (np.rint(backwards[:rows, 0] / 0.01).astype(int) - 1).tolist() == expected
+
+
+@pytest.mark.parametrize("row, column", [(42, 7), (42, 8), (42, 9), (42, 10), (42, 11), (42, 12), (99, 4)])
+def test_a_value_that_is_not_finite_keeps_every_row(row, column):
+    # the step's own quantities at any step; the state's reach the last row and stay
+    out = made_up_rows()
+    out[row, column] = np.nan
+    rows, tip = pm._select(out, 100, 88, 10, 1.0)
+    assert (rows, tip) == (100, 88)
+    np.testing.assert_array_equal(np.isnan(out).nonzero(), ([row], [column]))
+
+
+def test_without_a_trace_it_samples_as_pybullet_records():
+    from crane_advisor.engines.bullet import record_interval
+
+    lab = Crane.from_spec(load_spec(LAB))
+    double = lab.with_hoist(rope_length=0.35, rigging_length=0.2, hook_mass=0.3)
+    for crane, case in [(lab, SlewCase(0.9144, 0.7, 0.5, 15.0)), (double, SlewCase(0.9144, 0.5, 0.5, 30.0)),
+                        (lab, SlewCase(0.9144, 0.6, 0.6, 20.0, hoist_rate_m_s=-0.05))]:
+        model = slew_model(crane, case)
+        steps = simulated_steps(build_command(case, model), model)
+        assert pm._record_interval(model, steps) == record_interval(model, steps) > 1
+
+
+def test_the_stability_margin_is_over_the_static_crane_at_the_same_slew_angle():
+    crane = Crane.from_spec(load_spec(LAB))
+    case = SlewCase(0.9144, 0.7, 0.5, 15.0, start_deg=0.0, end_deg=270.0)
+    trace = simulate_pendulum(crane, case, keep_trace=True).trace
+    static = slew_model(crane, case).static_margin(trace.slew_angle)
+    assert np.ptp(static) > 0.5 * static.max()  # front, side and rear: the static margin varies
+    np.testing.assert_allclose(trace.stability_margin, trace.margin_m / static, rtol=1e-13)
+
+
+def test_the_tipping_lines_are_the_cranes_built_once():
+    lab = Crane.from_spec(load_spec(LAB))
+    lines = pm._tipping_lines(lab)
+    np.testing.assert_array_equal(lines[:, :2], lab.polygon.normals)
+    np.testing.assert_array_equal(lines[:, 2], lab.polygon.offsets)
+    np.testing.assert_array_equal(lines[:, 3], lab.tipping_inertia())
+    assert pm._tipping_lines(lab) is lines
+    other = Crane.from_spec(load_spec(FULL))
+    assert pm._tipping_lines(other) is not lines and len(pm._tipping_lines(other)) == len(other.polygon.offsets)
+
+
+def test_the_midpoints_cosine_and_sine_are_the_angle_sums():
+    # angles whose sum is exact, so that the library's cosine and sine of it are the truth (1 ulp)
+    rng = np.random.default_rng(7)
+    for _ in range(2000):
+        alpha = rng.integers(-7 * 1024, 7 * 1024) / 1024
+        d = rng.integers(-0.012 * 2**30, 0.012 * 2**30) / 2**30
+        c, s = pm._turned(alpha, math.cos(alpha), math.sin(alpha), d)
+        assert c == pytest.approx(math.cos(alpha + d), abs=2.3e-16)
+        assert s == pytest.approx(math.sin(alpha + d), abs=2.3e-16)
+

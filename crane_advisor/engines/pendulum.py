@@ -73,6 +73,7 @@ __all__ = ["PendulumModel", "open_simulator", "simulate_pendulum", "step_drive_a
 #: from, as the PyBullet engine records them (peak swing resolved to 1 - cos(pi / 64) = 0.12 %).
 SAMPLES_PER_PERIOD = 64
 
+#: :func:`_tipping_lines` of the cranes in use, dropped with them.
 _TIPPING_LINES: "weakref.WeakKeyDictionary[Crane, np.ndarray]" = weakref.WeakKeyDictionary()
 
 
@@ -150,9 +151,8 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
             rates, model.dt, math.radians(case.start_deg), pose.radius, pose.tip_z, model.rope_length,
             model.rigging_length, model.hook_mass, model.payload, crane.gravity, model.slew_inertia,
             crane.drive.max_torque_n_m, edges, parts, static, product_xz, math.radians(TIP_TILT_DEG),
-            case.stop_on_tip,
-            model.wind_force / model.payload, model.ramp * model.dt, pose.mass * pose.length**2 / 12.0,
-            math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, out,
+            case.stop_on_tip, model.wind_force / model.payload, model.ramp * model.dt,
+            pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, out,
         )
     if not keep_trace:
         n, tip_index = _select(out, n, tip_index, _record_interval(model, n_total),
