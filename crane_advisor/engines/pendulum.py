@@ -157,7 +157,7 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
     if not keep_trace:
         n, tip_index = _select(out, n, tip_index, _record_interval(model, n_total),
                                math.copysign(1.0, command.target_angle))
-    trace = _trace(out[:n])
+    trace = _trace(out[:n], model)
     return summarize(trace, command, model, case, "pendulum", tip_index if tip_index >= 0 else None, keep_trace)
 
 
@@ -737,12 +737,13 @@ def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float
     return (fx - k * rx, fy - k * ry, -g - k * rz)
 
 
-def _trace(out: np.ndarray) -> Trace:
-    """The trace of the integrator's rows ``out``, each quantity's history contiguous."""
+def _trace(out: np.ndarray, model: SlewModel) -> Trace:
+    """The trace of the integrator's rows ``out`` for ``model`` (with rigging, the payload's
+    swing from the rigging's columns), each quantity's history contiguous."""
     columns = np.ascontiguousarray(out.T)
     alpha = columns[1]
     tangential, radial, total = swing_components(columns[3:6].T, alpha)
-    payload = swing_components(columns[13:16].T, alpha)[2] if len(columns) > 13 else None
+    payload = None if model.rigging_length is None else swing_components(columns[13:16].T, alpha)[2]
     return Trace(
         time=columns[0], slew_angle=alpha, slew_rate=columns[2], swing_tangential=tangential, swing_radial=radial,
         swing=total, carrier_tilt=columns[6], margin_m=columns[7], stability_margin=columns[8],
