@@ -377,8 +377,8 @@ def _ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, 
     weight = -fz_total
     copx = -my / fz_total
     copy = mx / fz_total
-    carrier_x, carrier_y, along, total = static
-    static_x, static_y = (carrier_x + along * ca) / total, (carrier_y + along * sa) / total
+    carrier_x, carrier_y, slewing, total = static
+    static_x, static_y = (carrier_x + slewing * ca) / total, (carrier_y + slewing * sa) / total
     worst = 1e300
     worst_edge = 0
     at_rest = 1e300
@@ -425,8 +425,7 @@ def _ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, 
 def _integrate_double(rates: np.ndarray, dt: float, alpha0: float, radius: float, height: float, rope: float,
                       rigging: float, hook: float, payload: float, g: float, inertia: float, tau_max: float,
                       edges: np.ndarray, parts: tuple, static: tuple, product_xz: float, tip_tilt: float,
-                      stop_on_tip: bool,
-                      wind: float, ramp_step: float, rod: float, cos_elevation: float, disc: float,
+                      stop_on_tip: bool, wind: float, ramp_step: float, rod: float, cos_elevation: float, disc: float,
                       out: np.ndarray) -> tuple[int, int]:
     """:func:`_integrate` for a hook block on the rope with the payload on its rigging
     (module docstring): the same drive, ground reaction and rocking, fed by the rope's
