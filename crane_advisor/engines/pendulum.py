@@ -47,12 +47,14 @@ Physics, per step dt:
 from __future__ import annotations
 
 import math
+import weakref
 
 import numba
 import numpy as np
 
 from ..crane import Crane
 from ..slewing import (
+    LIFT_OFF_M,
     TIP_TILT_DEG,
     SlewCase,
     SlewModel,
@@ -66,6 +68,13 @@ from ..slewing import (
 )
 
 __all__ = ["PendulumModel", "open_simulator", "simulate_pendulum", "step_drive_and_load"]
+
+#: Samples per period of the fastest swing mode a result without a kept trace is computed
+#: from, as the PyBullet engine records them (peak swing resolved to 1 - cos(pi / 64) = 0.12 %).
+SAMPLES_PER_PERIOD = 64
+
+#: :func:`_tipping_lines` of the cranes in use, dropped with them.
+_TIPPING_LINES: "weakref.WeakKeyDictionary[Crane, np.ndarray]" = weakref.WeakKeyDictionary()
 
 
 class PendulumModel:
@@ -105,7 +114,12 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
     case : SlewCase
         The slew.
     keep_trace : bool
-        Keep the time histories in the result.
+        Keep the time histories in the result, every step. Without them the metrics are
+        computed from the steps :func:`_select` keeps: :data:`SAMPLES_PER_PERIOD` samples per
+        period of the fastest swing mode, and the steps at which the margins, the lift-off,
+        the drive's torque, rate and acceleration, the tilt and the slew's progress take the
+        values the metrics report (the same as from every step; the swing metrics and the
+        completion are resolved by the samples).
 
     Returns
     -------
@@ -116,7 +130,9 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
     n_total = simulated_steps(command, model)
     rates = np.zeros(n_total)
     rates[: len(command.rate)] = command.rate
-    masses, points = _rigid_parts(model)
+    parts = _rigid_parts(model)
+    static = _static_moments(parts, model)
+    edges = _tipping_lines(crane)
     pose = model.pose
     # boom rod's product of inertia in the slewing frame (x along the boom, z up)
     product_xz = -pose.mass * pose.length**2 / 12.0 * math.cos(pose.elevation) * math.sin(pose.elevation)
@@ -124,56 +140,150 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
         out = np.empty((n_total, 13))
         n, tip_index = _integrate(
             rates, model.dt, math.radians(case.start_deg), pose.radius, pose.tip_z, model.rope_length,
-            model.load, crane.gravity, model.slew_inertia, crane.drive.max_torque_n_m, crane.polygon.normals,
-            crane.polygon.offsets, masses, points, crane.tipping_inertia(), product_xz, math.radians(TIP_TILT_DEG),
-            case.stop_on_tip, model.wind_force / model.load, model.ramp * model.dt,
-            pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2,
-            model.hoist_rate, out,
+            model.load, crane.gravity, model.slew_inertia, crane.drive.max_torque_n_m, edges, parts, static,
+            product_xz, math.radians(TIP_TILT_DEG), case.stop_on_tip, model.wind_force / model.load,
+            model.ramp * model.dt, pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation),
+            0.5 * crane.drive.inertia_kg_m2, model.hoist_rate, out,
         )
     else:
         out = np.empty((n_total, 16))
         n, tip_index = _integrate_double(
             rates, model.dt, math.radians(case.start_deg), pose.radius, pose.tip_z, model.rope_length,
             model.rigging_length, model.hook_mass, model.payload, crane.gravity, model.slew_inertia,
-            crane.drive.max_torque_n_m, crane.polygon.normals, crane.polygon.offsets, masses, points,
-            crane.tipping_inertia(), product_xz, math.radians(TIP_TILT_DEG), case.stop_on_tip,
-            model.wind_force / model.payload, model.ramp * model.dt, pose.mass * pose.length**2 / 12.0,
-            math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, out,
+            crane.drive.max_torque_n_m, edges, parts, static, product_xz, math.radians(TIP_TILT_DEG),
+            case.stop_on_tip, model.wind_force / model.payload, model.ramp * model.dt,
+            pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, out,
         )
+    if not keep_trace:
+        n, tip_index = _select(out, n, tip_index, _record_interval(model, n_total),
+                               math.copysign(1.0, command.target_angle))
     trace = _trace(out[:n], model)
     return summarize(trace, command, model, case, "pendulum", tip_index if tip_index >= 0 else None, keep_trace)
 
 
-def _rigid_parts(model: SlewModel) -> tuple[np.ndarray, np.ndarray]:
-    """Point masses (kg) of carrier (fixed frame x, y, z) and slewing parts (slewing
-    frame r, 0, z), m. The rocking inertia adds their parallel-axis terms to the
-    carrier's own inertia; the slewing parts' own inertia about horizontal axes is
-    neglected."""
+def _record_interval(model: SlewModel, steps: int) -> int:
+    """Steps between samples without a kept trace: at least :data:`SAMPLES_PER_PERIOD` per
+    swing period, with rigging per period of the faster second mode, while hoisting of the
+    shortest rope over the ``steps`` simulated. The PyBullet engine's rule
+    (:func:`crane_advisor.engines.bullet.record_interval`), here so that this engine runs
+    without pybullet."""
+    period = 2 * math.pi / (model.omega_n if model.omega_2 is None else model.omega_2)
+    period *= math.sqrt(min(1.0, float(model.rope_at(steps * model.dt)) / model.rope_length))
+    return max(1, int(period / (SAMPLES_PER_PERIOD * model.dt)))
+
+
+@numba.njit(cache=True)
+def _select(out: np.ndarray, n: int, tip_index: int, every: int, direction: float) -> tuple[int, int]:
+    """The ``n`` rows of ``out`` (an integrator's, one per step, tip-over at row
+    ``tip_index``, -1: none) compacted in place, in time order, to the rows a result needs:
+    every ``every``-th step, the last and the tip-over; and the steps at which the metrics
+    that are a step's extreme take it (:func:`~crane_advisor.slewing.summarize`'s first
+    occurrence): the least stability margin, the least margin (m) while standing, the first
+    lift-off, the largest drive torque, slew rate, tilt and progress in the slew's
+    ``direction`` (+-1), and the largest slew acceleration with the step before it. With a
+    value that is not finite every row stays, so that the error names the first: the state
+    carries one to the last row, the step's ground reaction and torque (columns 7-12) are
+    looked at in every row. Returns the rows and the tip-over's row."""
+    for j in range(out.shape[1]):
+        if not math.isfinite(out[n - 1, j]):
+            return n, tip_index
+    keep = np.zeros(n, dtype=np.bool_)
+    top_torque = top_rate = top_tilt = top_progress = top_acceleration = -math.inf
+    least = standing = math.inf
+    at_torque = at_rate = at_tilt = at_progress = at_acceleration = at_least = at_standing = at_lift = -1
+    rate_before = time_before = 0.0  # at rest at the start, as summarize takes it
+    for i in range(n):
+        time, rate, tilt, margin, stability, torque = out[i, 0], out[i, 2], out[i, 6], out[i, 7], out[i, 8], out[i, 9]
+        if not math.isfinite(margin + stability + torque + out[i, 10] + out[i, 11] + out[i, 12]):
+            return n, tip_index
+        acceleration = abs(rate - rate_before) / (time - time_before)
+        rate_before, time_before = rate, time
+        if abs(torque) > top_torque:
+            top_torque, at_torque = abs(torque), i
+        if abs(rate) > top_rate:
+            top_rate, at_rate = abs(rate), i
+        if tilt > top_tilt:
+            top_tilt, at_tilt = tilt, i
+        if direction * out[i, 1] > top_progress:
+            top_progress, at_progress = direction * out[i, 1], i
+        if acceleration > top_acceleration:
+            top_acceleration, at_acceleration = acceleration, i
+        if stability < least:
+            least, at_least = stability, i
+        if 0.0 < margin < standing:
+            standing, at_standing = margin, i
+        if at_lift < 0 and margin <= LIFT_OFF_M:
+            at_lift = i
+    keep[every - 1::every] = True
+    keep[n - 1] = True
+    # the acceleration is the change from the step before
+    for i in (tip_index, at_torque, at_rate, at_tilt, at_progress, at_acceleration, at_acceleration - 1, at_least,
+              at_standing, at_lift):
+        if i >= 0:
+            keep[i] = True
+    rows = 0
+    for i in range(n):
+        if keep[i]:
+            if i == tip_index:
+                tip_index = rows
+            out[rows] = out[i]
+            rows += 1
+    return rows, tip_index
+
+
+def _tipping_lines(crane: Crane) -> np.ndarray:
+    """The tipping lines of ``crane`` as the ground reaction reads them, one row each: outward
+    normal (x, y), offset (m) and the carrier's own inertia about the line (kg m^2); built
+    once per crane, since a scan runs many slews on one."""
+    lines = _TIPPING_LINES.get(crane)
+    if lines is None:
+        lines = np.column_stack([crane.polygon.normals, crane.polygon.offsets, crane.tipping_inertia()])
+        _TIPPING_LINES[crane] = lines
+    return lines
+
+
+def _rigid_parts(model: SlewModel) -> tuple[tuple[float, float, float, float], ...]:
+    """Point masses of carrier, superstructure and boom as (kg, m, m, m): the carrier at
+    (x, y, z) in the fixed frame, the slewing parts at (r, 0, z) in the slewing frame. The
+    rocking inertia adds their parallel-axis terms to the carrier's own inertia; the
+    slewing parts' own inertia about horizontal axes is neglected. A tuple, not an
+    array: the integrators hand it to the step's ground reaction without reference
+    counting."""
     crane, pose = model.crane, model.pose
     s_r, s_z = crane.superstructure_com
-    cx, cy, cz = crane.carrier_com
-    masses = np.array([crane.carrier_mass, crane.superstructure_mass, pose.mass])
-    points = np.array([[cx, cy, cz], [s_r, 0.0, s_z], [pose.com_r, 0.0, pose.com_z]])
-    return masses, points
+    cx, cy, cz = (float(c) for c in crane.carrier_com)
+    return ((crane.carrier_mass, cx, cy, cz), (crane.superstructure_mass, s_r, 0.0, s_z),
+            (pose.mass, pose.com_r, 0.0, pose.com_z))
+
+
+def _static_moments(parts: tuple[tuple[float, float, float, float], ...],
+                    model: SlewModel) -> tuple[float, float, float, float]:
+    """The crane of :meth:`~crane_advisor.slewing.SlewModel.static_cog`, at rest with the
+    load plumb below the tip, from its rigid ``parts`` (:func:`_rigid_parts`): the carrier's
+    moment (x, y), the slewing parts' and the load's moment along the boom (kg m) and the
+    total mass (kg). At slew angle alpha its CoG is (carrier + along (cos, sin)) / total."""
+    (carrier, cx, cy, _), (superstructure, s_r, _, _), (boom, b_r, _, _) = parts
+    along = superstructure * s_r + boom * b_r + model.load * model.pose.radius
+    return carrier * cx, carrier * cy, along, carrier + superstructure + boom + model.load
 
 
 @numba.njit(cache=True)
 def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, height: float, rope: float,
-               load: float, g: float, inertia: float, tau_max: float, normals: np.ndarray, offsets: np.ndarray,
-               masses: np.ndarray, points: np.ndarray, own_inertia: np.ndarray, product_xz: float,
-               tip_tilt: float, stop_on_tip: bool, wind: float, ramp_step: float, rod: float,
-               cos_elevation: float, disc: float, hoist: float, out: np.ndarray) -> tuple[int, int]:
+               load: float, g: float, inertia: float, tau_max: float, edges: np.ndarray, parts: tuple,
+               static: tuple, product_xz: float, tip_tilt: float, stop_on_tip: bool, wind: float, ramp_step: float,
+               rod: float, cos_elevation: float, disc: float, hoist: float, out: np.ndarray) -> tuple[int, int]:
     """The one-pendulum run (module docstring), the rope ``rope + hoist t`` m long at ``t`` s
     from the slew's start; ``out`` rows: time, slew angle and rate, rope vector, tilt,
-    margin, torque, ground reaction, its centre of pressure, rope tension."""
+    margin (m) and stability margin, torque, ground reaction, its centre of pressure."""
     n_total = rates.shape[0]
     alpha = alpha0
     omega = 0.0
     # load at rest below the tip, deflected outward by the wind (atan(f / g))
     lean = math.atan2(wind, g)
     reach = radius + rope * math.sin(lean)
-    px = reach * math.cos(alpha)
-    py = reach * math.sin(alpha)
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    px = reach * ca
+    py = reach * sa
     pz = height - rope * math.cos(lean)
     vx = vy = vz = 0.0
     phi = 0.0
@@ -183,8 +293,8 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
     n = 0
     for k in range(n_total):
         (alpha, omega, px, py, pz, vx, vy, vz, tau, acc, ca, sa, qx, qy, rx, ry, rz, wx, wy,
-         wz) = _advance(alpha, omega, px, py, pz, vx, vy, vz, rates[k], dt, radius, height, rope, load, g, inertia,
-                        tau_max, wind, ramp_step, k * dt, hoist)
+         wz) = _advance(alpha, ca, sa, omega, px, py, pz, vx, vy, vz, rates[k], dt, radius, height, rope, load, g,
+                        inertia, tau_max, wind, ramp_step, k * dt, hoist)
         length = rope + hoist * ((k + 1) * dt)
 
         # ground reaction: gravity and d'Alembert forces of the rigid parts, rope at the tip
@@ -192,11 +302,9 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
         qddy = -radius * omega * omega * sa + radius * acc * ca
         lam = load / length * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
                                + wx * wx + wy * wy + wz * wz - hoist * hoist)
-        phi, phi_dot, edge, margin, weight, copx, copy = _ground_and_rock(
+        phi, phi_dot, edge, margin, stability, weight, copx, copy = _ground_and_rock(
             omega, acc, ca, sa, qx, qy, lam * rx / length, lam * ry / length, lam * rz / length, height, length,
-            load, g,
-            normals, offsets, masses, points, own_inertia, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot,
-            edge)
+            load, g, edges, parts, static, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge)
 
         out[n, 0] = (k + 1) * dt
         out[n, 1] = alpha
@@ -206,11 +314,11 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
         out[n, 5] = rz
         out[n, 6] = phi
         out[n, 7] = margin
-        out[n, 8] = tau
-        out[n, 9] = weight
-        out[n, 10] = copx
-        out[n, 11] = copy
-        out[n, 12] = lam
+        out[n, 8] = stability
+        out[n, 9] = tau
+        out[n, 10] = weight
+        out[n, 11] = copx
+        out[n, 12] = copy
         n += 1
         if tip_index < 0 and phi > tip_tilt:
             tip_index = n - 1
@@ -221,27 +329,30 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
 
 @numba.njit(cache=True, inline="always")
 def _ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, qy: float, tx: float, ty: float,
-                     tz: float, height: float, rope: float, load: float, g: float, normals: np.ndarray,
-                     offsets: np.ndarray, masses: np.ndarray, points: np.ndarray, own_inertia: np.ndarray,
-                     product_xz: float, rod: float, cos_elevation: float, disc: float, dt: float, phi: float,
-                     phi_dot: float, edge: int) -> tuple[float, float, int, float, float, float, float]:
+                     tz: float, height: float, rope: float, load: float, g: float, edges: np.ndarray,
+                     parts: tuple, static: tuple, product_xz: float, rod: float, cos_elevation: float,
+                     disc: float, dt: float, phi: float, phi_dot: float,
+                     edge: int) -> tuple[float, float, int, float, float, float, float, float]:
     """The quasi-static ground reaction of one step (module docstring) and the rocking it
     drives: gravity and d'Alembert forces of the rigid parts, and the rope's force
     ``(tx, ty, tz)`` (N) on the tip at ``(qx, qy, height)``, its line pivoting about the
-    load ``rope`` m below. Returns the new tilt, tilt rate and tipping line (-1: standing),
-    the margin (m), the ground reaction's total (N) and its centre of pressure (m)."""
-    n_edges = offsets.shape[0]
+    load ``rope`` m below; ``edges`` rows are the tipping lines' outward normal (x, y),
+    offset (m) and the carrier's own inertia about them (kg m^2), ``parts`` the rigid
+    parts of :func:`_rigid_parts` and ``static`` the crane at rest of :func:`_static_moments`.
+    Returns the new tilt, tilt rate and tipping line (-1: standing), the margin (m), the
+    stability margin (the margin over the crane's at rest at this slew angle), the ground
+    reaction's total (N) and its centre of pressure (m)."""
+    n_edges = edges.shape[0]
     fz_total = 0.0
     mx = 0.0
     my = 0.0
     lever = 0.0  # sum of vertical load x height: tilting by phi shortens arms by z phi
-    for i in range(masses.shape[0]):
-        m = masses[i]
+    for i in range(3):
+        m, x, y, z = parts[i]
         if i == 0:
-            x, y, z = points[0, 0], points[0, 1], points[0, 2]
             ax = ay = 0.0
         else:
-            r_i, z = points[i, 0], points[i, 2]
+            r_i = x
             x, y = r_i * ca, r_i * sa
             ax = -r_i * omega * omega * ca - r_i * acc * sa
             ay = -r_i * omega * omega * sa + r_i * acc * ca
@@ -266,34 +377,38 @@ def _ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, 
     weight = -fz_total
     copx = -my / fz_total
     copy = mx / fz_total
+    carrier_x, carrier_y, slewing, total = static
+    static_x, static_y = (carrier_x + slewing * ca) / total, (carrier_y + slewing * sa) / total
     worst = 1e300
     worst_edge = 0
+    at_rest = 1e300
     for e in range(n_edges):
-        d = offsets[e] - normals[e, 0] * copx - normals[e, 1] * copy
+        d = edges[e, 2] - edges[e, 0] * copx - edges[e, 1] * copy
         if d < worst:
             worst = d
             worst_edge = e
+        at_rest = min(at_rest, edges[e, 2] - edges[e, 0] * static_x - edges[e, 1] * static_y)
 
     # rocking about a tipping line once the CoP would leave the polygon
     if phi <= 0.0 and worst < 0.0:
         edge = worst_edge
     if edge >= 0:
-        d_e = offsets[edge] - normals[edge, 0] * copx - normals[edge, 1] * copy
+        nx, ny, offset = edges[edge, 0], edges[edge, 1], edges[edge, 2]
+        d_e = offset - nx * copx - ny * copy
         # own inertias about the tipping line: the carrier's, the boom rod's (m L^2/12 about
         # an axis at angle acos(d.t) to it) and the turntable disc's (I/2, horizontal axis)
-        along = cos_elevation * (normals[edge, 0] * sa - normals[edge, 1] * ca)
-        i_e = own_inertia[edge] + rod * (1.0 - along * along) + disc
+        along = cos_elevation * (nx * sa - ny * ca)
+        i_e = edges[edge, 3] + rod * (1.0 - along * along) + disc
         # the load moves with the tip along its rope (nearly vertical): as the crane rocks the
         # rope tension changes by m h phi'', so the load counts at the tip for the rocking
-        h_tip = offsets[edge] - normals[edge, 0] * qx - normals[edge, 1] * qy
+        h_tip = offset - nx * qx - ny * qy
         i_e += load * h_tip * h_tip
-        for i in range(masses.shape[0]):
-            if i == 0:
-                x, y, z = points[0, 0], points[0, 1], points[0, 2]
-            else:
-                x, y, z = points[i, 0] * ca, points[i, 0] * sa, points[i, 2]
-            h = offsets[edge] - normals[edge, 0] * x - normals[edge, 1] * y
-            i_e += masses[i] * (h * h + z * z)
+        for i in range(3):
+            m, x, y, z = parts[i]
+            if i > 0:
+                x, y = x * ca, x * sa
+            h = offset - nx * x - ny * y
+            i_e += m * (h * h + z * z)
         phi_dot += -(weight * d_e - lever * phi) / i_e * dt
         phi = min(phi + phi_dot * dt, 0.5 * math.pi)  # lying on its side: model ends
         if phi <= 0.0:
@@ -303,15 +418,14 @@ def _ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, 
     margin = worst if worst > 0.0 else 0.0
     if phi > 0.0:
         margin = 0.0
-    return phi, phi_dot, edge, margin, weight, copx, copy
+    return phi, phi_dot, edge, margin, margin / at_rest, weight, copx, copy
 
 
 @numba.njit(cache=True)
 def _integrate_double(rates: np.ndarray, dt: float, alpha0: float, radius: float, height: float, rope: float,
                       rigging: float, hook: float, payload: float, g: float, inertia: float, tau_max: float,
-                      normals: np.ndarray, offsets: np.ndarray, masses: np.ndarray, points: np.ndarray,
-                      own_inertia: np.ndarray, product_xz: float, tip_tilt: float, stop_on_tip: bool, wind: float,
-                      ramp_step: float, rod: float, cos_elevation: float, disc: float,
+                      edges: np.ndarray, parts: tuple, static: tuple, product_xz: float, tip_tilt: float,
+                      stop_on_tip: bool, wind: float, ramp_step: float, rod: float, cos_elevation: float, disc: float,
                       out: np.ndarray) -> tuple[int, int]:
     """:func:`_integrate` for a hook block on the rope with the payload on its rigging
     (module docstring): the same drive, ground reaction and rocking, fed by the rope's
@@ -343,9 +457,9 @@ def _integrate_double(rates: np.ndarray, dt: float, alpha0: float, radius: float
         qddy = -radius * omega * omega * sa + radius * acc * ca
         r1x, r1y, r1z = y[0] - qx, y[1] - qy, y[2] - height
         mu1, _ = _tensions(y, alpha, omega, qddx, qddy, radius, height, rope, rigging, hook, payload, g, wind)
-        phi, phi_dot, edge, margin, weight, copx, copy = _ground_and_rock(
-            omega, acc, ca, sa, qx, qy, mu1 * r1x, mu1 * r1y, mu1 * r1z, height, rope, load, g, normals, offsets,
-            masses, points, own_inertia, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge)
+        phi, phi_dot, edge, margin, stability, weight, copx, copy = _ground_and_rock(
+            omega, acc, ca, sa, qx, qy, mu1 * r1x, mu1 * r1y, mu1 * r1z, height, rope, load, g, edges, parts,
+            static, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge)
 
         out[n, 0] = (k + 1) * dt
         out[n, 1] = alpha
@@ -355,11 +469,11 @@ def _integrate_double(rates: np.ndarray, dt: float, alpha0: float, radius: float
         out[n, 5] = r1z
         out[n, 6] = phi
         out[n, 7] = margin
-        out[n, 8] = tau
-        out[n, 9] = weight
-        out[n, 10] = copx
-        out[n, 11] = copy
-        out[n, 12] = mu1 * rope
+        out[n, 8] = stability
+        out[n, 9] = tau
+        out[n, 10] = weight
+        out[n, 11] = copx
+        out[n, 12] = copy
         out[n, 13] = y[6] - y[0]
         out[n, 14] = y[7] - y[1]
         out[n, 15] = y[8] - y[2]
@@ -472,19 +586,26 @@ def _project(p: np.ndarray, v: np.ndarray, anchor: np.ndarray, anchor_v: np.ndar
 
 
 @numba.njit(cache=True, inline="always")
-def _advance(alpha: float, omega: float, px: float, py: float, pz: float, vx: float, vy: float, vz: float,
-             rate: float, dt: float, radius: float, height: float, rope: float, load: float, g: float,
-             inertia: float, tau_max: float, wind: float, ramp_step: float, t: float, hoist: float) -> tuple:
-    """One step of the drive and the load (module docstring) from ``t`` s after the slew's
-    start, the rope ``rope + hoist t`` m long at time t (its constraint |r|^2 = L^2 adds
-    L L'' + L'^2 = hoist^2 to the multiplier): the drive torque from the rope tension at
-    the step start, RK4 of the load with the tip at constant acceleration, then the
-    projection back onto the rope, its stretching rate set to ``hoist``. Returns the new slew angle and rate, load
-    position and velocity, the torque and acceleration, and the step end's cos/sin of the
-    slew angle, tip position, rope vector and the load's velocity relative to the tip."""
+def _advance(alpha: float, ca: float, sa: float, omega: float, px: float, py: float, pz: float, vx: float,
+             vy: float, vz: float, rate: float, dt: float, radius: float, height: float, rope: float, load: float,
+             g: float, inertia: float, tau_max: float, wind: float, ramp_step: float, t: float, hoist: float) -> tuple:
+    """One step of the drive and the load (module docstring) from slew angle ``alpha``
+    (cos/sin ``ca``, ``sa``) ``t`` s after the slew's start, the rope ``rope + hoist t`` m
+    long at time t (its constraint |r|^2 = L^2 adds L L'' + L'^2 = hoist^2 to the
+    multiplier): the drive torque from the rope tension at the step start, RK4 of the load
+    with the tip at constant acceleration, then the projection back onto the rope, its
+    stretching rate set to ``hoist``. Returns the new slew angle and rate, load position and
+    velocity, the torque and acceleration, and the step end's cos/sin of the slew angle,
+    tip position, rope vector and the load's velocity relative to the tip.
+
+    The tip's angle takes three values over the step (its start, the midpoint of stages 2
+    and 3, its end, which is also stage 4's and the next step's start), so each one's
+    cosine and sine is evaluated once, the midpoint's from the start's (:func:`_turned`);
+    and the state is divided by nothing but the square root of the projection: by the
+    step's constants (its rope lengths, dt, the inertia) it is multiplied with their
+    reciprocals, which do not wait for the state."""
     # rope tension at the step start: lambda = (m/l)(r.(g + f - q'') + |r'|^2 - l'^2)
     length = rope + hoist * t
-    ca, sa = math.cos(alpha), math.sin(alpha)
     qx, qy = radius * ca, radius * sa
     qdx, qdy = -radius * omega * sa, radius * omega * ca
     rx, ry, rz = px - qx, py - qy, pz - height
@@ -493,25 +614,32 @@ def _advance(alpha: float, omega: float, px: float, py: float, pz: float, vx: fl
     qddx, qddy = -radius * omega * omega * ca, -radius * omega * omega * sa
     lam = load / length * (rx * (wind * ca - qddx) + ry * (wind * sa - qddy) + rz * (-g)
                            + wx * wx + wy * wy + wz * wz - hoist * hoist)
-    fx, fy = lam * rx / length, lam * ry / length
+    fx, fy = lam * rx * (1.0 / length), lam * ry * (1.0 / length)
     tau_rope = qx * fy - qy * fx
     target = omega + min(max(rate - omega, -ramp_step), ramp_step)  # the controls' ramp
-    needed = inertia * (target - omega) / dt - tau_rope
+    needed = inertia * (target - omega) * (1.0 / dt) - tau_rope
     tau = min(max(needed, -tau_max), tau_max)
-    acc = (tau + tau_rope) / inertia
+    acc = (tau + tau_rope) * (1.0 / inertia)
 
     # RK4 of the load over the step, tip moving with constant acc
     h = 0.5 * dt
-    a1 = _load_accel(px, py, pz, vx, vy, vz, 0.0, alpha, omega, acc, radius, height, rope, g, wind, t, hoist)
+    w_mid = omega + acc * h
+    c_mid, s_mid = _turned(alpha, ca, sa, omega * h + 0.5 * acc * h * h)
+    l_mid = rope + hoist * (t + h)
+    alpha_end = alpha + omega * dt + 0.5 * acc * dt * dt
+    omega_end = omega + acc * dt
+    c_end, s_end = math.cos(alpha_end), math.sin(alpha_end)
+    l_end = rope + hoist * (t + dt)
+    a1 = _load_accel(px, py, pz, vx, vy, vz, ca, sa, omega, acc, radius, height, length, g, wind, hoist)
     x2, y2, z2 = px + h * vx, py + h * vy, pz + h * vz
     u2, v2, w2 = vx + h * a1[0], vy + h * a1[1], vz + h * a1[2]
-    a2 = _load_accel(x2, y2, z2, u2, v2, w2, h, alpha, omega, acc, radius, height, rope, g, wind, t, hoist)
+    a2 = _load_accel(x2, y2, z2, u2, v2, w2, c_mid, s_mid, w_mid, acc, radius, height, l_mid, g, wind, hoist)
     x3, y3, z3 = px + h * u2, py + h * v2, pz + h * w2
     u3, v3, w3 = vx + h * a2[0], vy + h * a2[1], vz + h * a2[2]
-    a3 = _load_accel(x3, y3, z3, u3, v3, w3, h, alpha, omega, acc, radius, height, rope, g, wind, t, hoist)
+    a3 = _load_accel(x3, y3, z3, u3, v3, w3, c_mid, s_mid, w_mid, acc, radius, height, l_mid, g, wind, hoist)
     x4, y4, z4 = px + dt * u3, py + dt * v3, pz + dt * w3
     u4, v4, w4 = vx + dt * a3[0], vy + dt * a3[1], vz + dt * a3[2]
-    a4 = _load_accel(x4, y4, z4, u4, v4, w4, dt, alpha, omega, acc, radius, height, rope, g, wind, t, hoist)
+    a4 = _load_accel(x4, y4, z4, u4, v4, w4, c_end, s_end, omega_end, acc, radius, height, l_end, g, wind, hoist)
     sixth = dt / 6.0
     px += sixth * (vx + 2.0 * u2 + 2.0 * u3 + u4)
     py += sixth * (vy + 2.0 * v2 + 2.0 * v3 + v4)
@@ -519,23 +647,34 @@ def _advance(alpha: float, omega: float, px: float, py: float, pz: float, vx: fl
     vx += sixth * (a1[0] + 2.0 * a2[0] + 2.0 * a3[0] + a4[0])
     vy += sixth * (a1[1] + 2.0 * a2[1] + 2.0 * a3[1] + a4[1])
     vz += sixth * (a1[2] + 2.0 * a2[2] + 2.0 * a3[2] + a4[2])
-    alpha = alpha + omega * dt + 0.5 * acc * dt * dt
-    omega = omega + acc * dt
+    alpha, omega, ca, sa, length = alpha_end, omega_end, c_end, s_end, l_end
     # project back onto the rope constraint
-    length = rope + hoist * (t + dt)
-    ca, sa = math.cos(alpha), math.sin(alpha)
     qx, qy = radius * ca, radius * sa
     qdx, qdy = -radius * omega * sa, radius * omega * ca
     rx, ry, rz = px - qx, py - qy, pz - height
     scale = length / math.sqrt(rx * rx + ry * ry + rz * rz)
     rx, ry, rz = rx * scale, ry * scale, rz * scale
     wx, wy, wz = vx - qdx, vy - qdy, vz
-    radial = (wx * rx + wy * ry + wz * rz) / (length * length)
+    radial = (wx * rx + wy * ry + wz * rz) * (1.0 / (length * length))
     stretch = hoist / length
     wx, wy, wz = wx - radial * rx + stretch * rx, wy - radial * ry + stretch * ry, wz - radial * rz + stretch * rz
     px, py, pz = qx + rx, qy + ry, height + rz
     vx, vy, vz = qdx + wx, qdy + wy, wz
     return alpha, omega, px, py, pz, vx, vy, vz, tau, acc, ca, sa, qx, qy, rx, ry, rz, wx, wy, wz
+
+
+@numba.njit(cache=True, inline="always")
+def _turned(alpha: float, c: float, s: float, d: float) -> tuple[float, float]:
+    """Cosine and sine of ``alpha + d`` (rad) from ``alpha``'s, ``c`` and ``s``: by the angle
+    sum, ``d``'s own from their Taylor series up to d^7 (the next terms are below 3e-21 for
+    |d| <= 0.01 rad, more than the slew turns in half a step that resolves the swing), which
+    need not wait for a library call; for a larger ``d``, the library's."""
+    if abs(d) > 0.01:
+        return math.cos(alpha + d), math.sin(alpha + d)
+    d2 = d * d
+    cos_d = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)))
+    sin_d = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))))
+    return c * cos_d - s * sin_d, s * cos_d + c * sin_d
 
 
 @numba.njit(cache=True)
@@ -569,23 +708,21 @@ def step_drive_and_load(state: np.ndarray, rate: float, dt: float, radius: float
     ramp_step : float
         The controls' ramp x dt, rad/s (``inf``: none).
     """
-    out = _advance(state[0], state[1], state[2], state[3], state[4], state[5], state[6], state[7], rate, dt,
-                   radius, height, rope, load, g, inertia, tau_max, wind, ramp_step, 0.0, 0.0)
+    alpha = state[0]
+    out = _advance(alpha, math.cos(alpha), math.sin(alpha), state[1], state[2], state[3], state[4], state[5],
+                   state[6], state[7], rate, dt, radius, height, rope, load, g, inertia, tau_max, wind, ramp_step,
+                   0.0, 0.0)
     for i in range(8):
         state[i] = out[i]
 
 
 @numba.njit(cache=True, inline="always")
-def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float, tau: float, alpha: float,
-                omega: float, acc: float, radius: float, height: float, rope: float,
-                g: float, wind: float, t: float, hoist: float) -> tuple[float, float, float]:
-    """Load acceleration (m/s^2) on the rope from a tip moving with constant slew acc,
-    with the wind's acceleration ``wind`` (m/s^2) radially outward along the boom, ``tau``
-    s into a step from ``t`` s, the rope ``rope + hoist t`` m long at time t."""
-    length = rope + hoist * (t + tau)
-    a = alpha + omega * tau + 0.5 * acc * tau * tau
-    w = omega + acc * tau
-    ca, sa = math.cos(a), math.sin(a)
+def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float, ca: float, sa: float,
+                w: float, acc: float, radius: float, height: float, length: float,
+                g: float, wind: float, hoist: float) -> tuple[float, float, float]:
+    """Load acceleration (m/s^2) on a rope ``length`` m long, lengthening at ``hoist`` m/s,
+    from a tip at slew angle cos/sin ``ca``, ``sa``, rate ``w`` and constant slew acc,
+    with the wind's acceleration ``wind`` (m/s^2) radially outward along the boom."""
     qx, qy = radius * ca, radius * sa
     qdx, qdy = -radius * w * sa, radius * w * ca
     qddx = -radius * w * w * ca - radius * acc * sa
@@ -595,17 +732,19 @@ def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float
     fx, fy = wind * ca, wind * sa
     # tension per unit mass over rope length: (r.(g + f - q'') + |r'|^2 - l'^2) / l^2
     k = ((rx * (fx - qddx) + ry * (fy - qddy) + rz * (-g) + wx * wx + wy * wy + wz * wz - hoist * hoist)
-         / (length * length))
+         * (1.0 / (length * length)))
     return (fx - k * rx, fy - k * ry, -g - k * rz)
 
 
 def _trace(out: np.ndarray, model: SlewModel) -> Trace:
-    alpha = out[:, 1]
-    tangential, radial, total = swing_components(out[:, 3:6], alpha)
-    margin = out[:, 7]
-    payload = swing_components(out[:, 13:16], alpha)[2] if out.shape[1] > 13 else None
+    """The trace of the integrator's rows ``out`` for ``model`` (with rigging, the payload's
+    swing from the rigging's columns), each quantity's history contiguous."""
+    columns = np.ascontiguousarray(out.T)
+    alpha = columns[1]
+    tangential, radial, total = swing_components(columns[3:6].T, alpha)
+    payload = None if model.rigging_length is None else swing_components(columns[13:16].T, alpha)[2]
     return Trace(
-        time=out[:, 0], slew_angle=alpha, slew_rate=out[:, 2], swing_tangential=tangential, swing_radial=radial,
-        swing=total, carrier_tilt=out[:, 6], margin_m=margin, stability_margin=margin / model.static_margin(alpha),
-        drive_torque=out[:, 8], vertical_force=out[:, 9], cop=out[:, 10:12], payload_swing=payload,
+        time=columns[0], slew_angle=alpha, slew_rate=columns[2], swing_tangential=tangential, swing_radial=radial,
+        swing=total, carrier_tilt=columns[6], margin_m=columns[7], stability_margin=columns[8],
+        drive_torque=columns[9], vertical_force=columns[10], cop=columns[11:13].T, payload_swing=payload,
     )
