@@ -45,6 +45,8 @@ __all__ = [
     "resolve_case",
     "build_command",
     "simulated_steps",
+    "record_interval",
+    "SAMPLES_PER_PERIOD",
     "rope_limits",
     "check_hoist",
     "summarize",
@@ -71,6 +73,8 @@ FOLLOW_FRACTION = 0.98
 LIFT_OFF_M = 1e-4
 #: Shortest rope hoisting may reach, as a fraction of the initial rope (``--hoist-rate``).
 MIN_ROPE_FRACTION = 0.1
+#: Samples an engine records per swing period (:func:`record_interval`).
+SAMPLES_PER_PERIOD = 64
 
 
 @dataclass(frozen=True)
@@ -447,6 +451,27 @@ def simulated_steps(command: SlewCommand, model: SlewModel) -> int:
     int
     """
     return len(command.rate) + int(math.ceil(model.settle_time / model.dt))
+
+
+def record_interval(model: SlewModel, steps: int) -> int:
+    """Steps between an engine's recorded samples for ``model``: at least
+    :data:`SAMPLES_PER_PERIOD` per swing period (peak swing and margin minima resolved to
+    1 - cos(pi / 64) = 0.12 %; with rigging, per period of the faster second mode; while
+    hoisting, of the shortest rope over the ``steps`` simulated). The whole-crane engines
+    record so with or without a kept trace, the ground reaction of a sample being the mean
+    over its interval; the reduced-order engine computes a result without a kept trace from
+    these samples.
+
+    Examples
+    --------
+    >>> from crane_advisor import Crane, load_spec
+    >>> crane = Crane.from_spec(load_spec("crane_specs/at-60t.yaml"))
+    >>> record_interval(slew_model(crane, SlewCase(41.0, 24.0, 9000.0, 6.6)), 3000)  # 6.95 s / 64 / 0.01 s
+    10
+    """
+    period = 2 * math.pi / (model.omega_n if model.omega_2 is None else model.omega_2)
+    period *= math.sqrt(min(1.0, float(model.rope_at(steps * model.dt)) / model.rope_length))
+    return max(1, int(period / (SAMPLES_PER_PERIOD * model.dt)))
 
 
 def rope_limits(model: SlewModel) -> tuple[float, float]:

@@ -240,16 +240,26 @@ def test_a_value_that_is_not_finite_keeps_every_row(row, column):
     np.testing.assert_array_equal(np.isnan(out).nonzero(), ([row], [column]))
 
 
-def test_without_a_trace_it_samples_as_pybullet_records():
-    from crane_advisor.engines.bullet import record_interval
+def test_the_engines_record_64_samples_per_period_of_the_fastest_mode():
+    """record_interval (all engines; the reduced-order one without a kept trace) against the
+    closed forms: 2 pi sqrt(l / g) / 64 for one pendulum, the double pendulum's second mode
+    (swing.double_pendulum_frequencies), and the shortest rope while hoisting in."""
+    from crane_advisor.slewing import record_interval
+    from crane_advisor.swing import double_pendulum_frequencies
 
     lab = Crane.from_spec(load_spec(LAB))
-    double = lab.with_hoist(rope_length=0.35, rigging_length=0.2, hook_mass=0.3)
-    for crane, case in [(lab, SlewCase(0.9144, 0.7, 0.5, 15.0)), (double, SlewCase(0.9144, 0.5, 0.5, 30.0)),
-                        (lab, SlewCase(0.9144, 0.6, 0.6, 20.0, hoist_rate_m_s=-0.05))]:
-        model = slew_model(crane, case)
-        steps = simulated_steps(build_command(case, model), model)
-        assert pm._record_interval(model, steps) == record_interval(model, steps) > 1
+    g = lab.gravity
+    single = slew_model(lab, SlewCase(0.9144, 0.7, 0.5, 15.0))
+    period = 2 * math.pi * math.sqrt(lab.rope_length / g)
+    assert record_interval(single, 1000) == int(period / (64 * single.dt))
+    double_crane = lab.with_hoist(rope_length=0.35, rigging_length=0.2, hook_mass=0.3)
+    double = slew_model(double_crane, SlewCase(0.9144, 0.5, 0.5, 30.0))
+    second = double_pendulum_frequencies(0.35, 0.2, 0.3, 0.2, g)[1]
+    assert record_interval(double, 1000) == int(2 * math.pi / second / (64 * double.dt))
+    hoisting = slew_model(lab, SlewCase(0.9144, 0.6, 0.6, 20.0, hoist_rate_m_s=-0.05))
+    steps = 2000
+    shortest = lab.rope_length - 0.05 * steps * hoisting.dt
+    assert record_interval(hoisting, steps) == int(2 * math.pi * math.sqrt(shortest / g) / (64 * hoisting.dt))
 
 
 def test_the_stability_margin_is_over_the_static_crane_at_the_same_slew_angle():

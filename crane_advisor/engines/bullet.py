@@ -55,6 +55,7 @@ from ..slewing import (
     SlewResult,
     Trace,
     build_command,
+    record_interval,
     simulated_steps,
     slew_model,
     summarize,
@@ -86,7 +87,6 @@ pb = _import_pybullet()
 SETTLE_S = 0.25  # s on the pads before the slew starts, drive holding
 PAD_FRICTION = 1.0
 PAYLOAD_RADIUS_FRACTION = 0.01  # payload sphere radius / rope: 4e-5 relative period shift
-SAMPLES_PER_PERIOD = 64  # recorded samples per swing period
 #: While hoisting, the spherical rope joint's link (at the boom tip) weighs this fraction of the
 #: load: PyBullet's links need a mass; at the tip it moves with the boom, 1e-6 of the load.
 HOIST_LINK_MASS_FRACTION = 1e-6
@@ -368,17 +368,6 @@ class BulletWorld:
         energy = 0.5 * model.load * float(relative @ relative) + model.load * model.crane.gravity * (
             float(offset[2]) + model.rope_length)
         return Swing(energy, (float(offset[0]), float(offset[1])), (float(relative[0]), float(relative[1])))
-
-
-def record_interval(model: SlewModel, steps: int) -> int:
-    """Steps between recorded samples, with or without a kept trace: at least
-    SAMPLES_PER_PERIOD per swing period (peak swing and margin minima resolved to
-    1 - cos(pi / 64) = 0.12 %; with rigging, per period of the faster second mode; while
-    hoisting, of the shortest rope over the ``steps`` simulated). The ground reaction of a
-    sample is the mean over its interval."""
-    period = 2 * math.pi / (model.omega_n if model.omega_2 is None else model.omega_2)
-    period *= math.sqrt(min(1.0, float(model.rope_at(steps * model.dt)) / model.rope_length))
-    return max(1, int(period / (SAMPLES_PER_PERIOD * model.dt)))
 
 
 def _trace(rec: np.ndarray, model: SlewModel) -> Trace:

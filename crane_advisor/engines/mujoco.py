@@ -62,7 +62,7 @@ current slew angle) is set every step in ``xfrc_applied`` at the payload's centr
 the load starts at rest leaning ``atan(F / (m g))`` outward (with rigging: the rope so,
 with m hook block and payload, and the rigging ``atan(F / (m_p g))``). Before the slew the crane
 stands :data:`.bullet.SETTLE_S` on its pads with the drive holding. The trace is
-recorded as PyBullet's (:func:`.bullet.record_interval` steps per sample, the ground
+recorded as PyBullet's (:func:`crane_advisor.slewing.record_interval` steps per sample, the ground
 reaction, from the pad contacts' normal forces, averaged over each sample's steps) and
 summarised by :func:`crane_advisor.slewing.summarize`, the tip-over at
 :data:`crane_advisor.slewing.TIP_TILT_DEG` of carrier tilt.
@@ -100,6 +100,7 @@ from ..slewing import (
     SlewModel,
     SlewResult,
     build_command,
+    record_interval,
     simulated_steps,
     slew_model,
     summarize,
@@ -111,7 +112,6 @@ from .bullet import (
     PAYLOAD_RADIUS_FRACTION,
     SETTLE_S,
     _trace,
-    record_interval,
     slewing_body_inertia,
 )
 

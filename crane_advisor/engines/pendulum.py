@@ -61,6 +61,7 @@ from ..slewing import (
     SlewResult,
     Trace,
     build_command,
+    record_interval,
     simulated_steps,
     slew_model,
     summarize,
@@ -68,10 +69,6 @@ from ..slewing import (
 )
 
 __all__ = ["PendulumModel", "open_simulator", "simulate_pendulum", "step_drive_and_load"]
-
-#: Samples per period of the fastest swing mode a result without a kept trace is computed
-#: from, as the PyBullet engine records them (peak swing resolved to 1 - cos(pi / 64) = 0.12 %).
-SAMPLES_PER_PERIOD = 64
 
 #: :func:`_tipping_lines` of the cranes in use, dropped with them.
 _TIPPING_LINES: "weakref.WeakKeyDictionary[Crane, np.ndarray]" = weakref.WeakKeyDictionary()
@@ -115,7 +112,7 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
         The slew.
     keep_trace : bool
         Keep the time histories in the result, every step. Without them the metrics are
-        computed from the steps :func:`_select` keeps: :data:`SAMPLES_PER_PERIOD` samples per
+        computed from the steps :func:`_select` keeps: :data:`~crane_advisor.slewing.SAMPLES_PER_PERIOD` samples per
         period of the fastest swing mode, and the steps at which the margins, the lift-off,
         the drive's torque, rate and acceleration, the tilt and the slew's progress take the
         values the metrics report (the same as from every step; the swing metrics and the
@@ -155,21 +152,10 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
             pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, out,
         )
     if not keep_trace:
-        n, tip_index = _select(out, n, tip_index, _record_interval(model, n_total),
+        n, tip_index = _select(out, n, tip_index, record_interval(model, n_total),
                                math.copysign(1.0, command.target_angle))
     trace = _trace(out[:n], model)
     return summarize(trace, command, model, case, "pendulum", tip_index if tip_index >= 0 else None, keep_trace)
-
-
-def _record_interval(model: SlewModel, steps: int) -> int:
-    """Steps between samples without a kept trace: at least :data:`SAMPLES_PER_PERIOD` per
-    swing period, with rigging per period of the faster second mode, while hoisting of the
-    shortest rope over the ``steps`` simulated. The PyBullet engine's rule
-    (:func:`crane_advisor.engines.bullet.record_interval`), here so that this engine runs
-    without pybullet."""
-    period = 2 * math.pi / (model.omega_n if model.omega_2 is None else model.omega_2)
-    period *= math.sqrt(min(1.0, float(model.rope_at(steps * model.dt)) / model.rope_length))
-    return max(1, int(period / (SAMPLES_PER_PERIOD * model.dt)))
 
 
 @numba.njit(cache=True)
