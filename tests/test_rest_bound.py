@@ -17,8 +17,8 @@ import pytest
 
 from crane_advisor import Crane, load_spec, rest_bound
 from crane_advisor.chart import chart_cell
-from crane_advisor.rest_bound import ALLOWANCE, HOLD_RATE_VARIATION, RestBound, Swing
-from crane_advisor.slewing import SlewCase, slew_model
+from crane_advisor.rest_bound import ALLOWANCE, HOLD_RATE_VARIATION, EarlyStop, RestBound, Swing
+from crane_advisor.slewing import TARGET_TOL_DEG, SlewCase, build_command, simulated_steps, slew_model
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -164,6 +164,33 @@ def test_the_drive_that_cannot_hold_the_boom_gives_no_floor(at60):
     assert bound.floor(model, alpha, across, 0.0, 20.0) == -math.inf
     along = Swing(energy, (a * math.cos(alpha), a * math.sin(alpha)), (0.0, 0.0))
     assert bound.floor(model, alpha, along, 0.0, 20.0) > 0
+
+
+def test_an_early_stop_waits_for_the_command_the_target_and_the_stopped_boom(at60):
+    """The rule around the floor: no stop while the command runs, short of the target (by
+    more than TARGET_TOL_DEG), with the boom still turning, or with the carrier off its
+    pads; then one, for a load at rest below the tip."""
+    crane, plain, model = at60
+    case = plain.with_(early_stop=True)
+    command = build_command(case, model)
+    early = EarlyStop(model, case, command, 0.15, simulated_steps(command, model))
+    weight = model.total_mass * crane.gravity
+
+    def reaction(alpha):  # the crane at rest: its weight at the static CoG
+        x, y = model.static_cog(np.asarray(alpha))
+        return weight, weight * float(x), weight * float(y)
+
+    def rest():
+        return Swing(0.0, (0.0, 0.0), (0.0, 0.0))
+
+    n, end = len(command.rate), math.radians(180.0)
+    short = end - math.radians(TARGET_TOL_DEG + 0.5)
+    assert not early.decided(n, short, 0.0, reaction(short), rest)
+    assert not early.decided(n - 1, end, 0.0, reaction(end), rest)
+    assert not early.decided(n, end, math.radians(0.5), reaction(end), rest)
+    assert not early.decided(n, end, 0.0, (0.0, 0.0, 0.0), rest)  # no ground contact
+    assert early.decided(n, end, 0.0, reaction(end), rest)
+    assert RestBound.of(model, plain) is not None and EarlyStop(model, plain, command, 0.15, 1).bound is None
 
 
 def test_the_bound_does_not_apply_with_rigging_hoisting_or_wind(at60):
