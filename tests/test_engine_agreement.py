@@ -4,7 +4,7 @@ each crane's drive max at the rated load of a stability-governed radius.
 
 Measured with ``benchmarks/engine_agreement.py 40`` (117 slews): the reduced-order engine
 and PyBullet agree on 116 tip verdicts (99.1 %); where both slews finish, peak swing
-differs by 0.35 % (median), 3.3 % (95th percentile). The test takes the first 16 cranes
+differs by 0.27 % (median), 3.3 % (95th percentile). The test takes the first 16 cranes
 and asks for what a model of this kind must give: at least 95 % of verdicts, and a 95th
 percentile swing difference within 5 %."""
 
