@@ -1,9 +1,9 @@
 """The rest-of-slew bound against whole simulations (crane_advisor/rest_bound.py): every
-slew run twice with PyBullet, to its end and with ``early_stop``, on the lab crane, the
+slew run twice with PyBullet (or MuJoCo), to its end and with ``early_stop``, on the lab crane, the
 AT-60 and random plausible cranes (tests/crane_factory.py), unshaped and shaped, at 25 to
 200 % of each crane's drive max.
 
-    python benchmarks/early_stop.py [N random cranes]
+    python benchmarks/early_stop.py [N random cranes] [--engine mujoco]
 
 Prints how many slews were decided early and how much simulated time that saved, whether
 every verdict is the same, and the bound's worst shortfall: the floor (before the
@@ -46,10 +46,10 @@ def shipped(name: str, length: float, radii: tuple[float, ...]) -> tuple[Crane, 
     return crane, slews
 
 
-def compare(cranes: list[tuple[Crane, list[SlewCase]]]) -> dict:
-    """Each slew to its end and stopped early: verdicts, bounds and simulated time."""
+def compare(cranes: list[tuple[Crane, list[SlewCase]]], engine: str = "pybullet") -> dict:
+    """Each slew to its end and stopped early with ``engine``: verdicts, bounds and simulated time."""
     out = {"slews": 0, "decided": 0, "differ": [], "shortfall": [], "not_bounds": [], "full_s": 0.0, "early_s": 0.0}
-    with open_simulator("pybullet") as simulator:
+    with open_simulator(engine) as simulator:
         for crane, slews in cranes:
             for case in slews:
                 full = run_refined(simulator, crane, case, keep_trace=True)
@@ -85,13 +85,15 @@ def random_cranes(seeds: range) -> list[tuple[Crane, list[SlewCase]]]:
 
 
 def main() -> None:
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 20
+    args = sys.argv[1:]
+    engine = args[args.index("--engine") + 1] if "--engine" in args else "pybullet"
+    n = int(args[0]) if args and args[0].isdigit() else 20
     start = time.perf_counter()
     cranes = [shipped("lab-crane.yaml", 0.9144, (0.5, 0.6, 0.7, 0.8)), shipped("at-60t.yaml", 41.0, (10.0, 24.0, 36.0)),
               shipped("at-60t.yaml", 17.0, (4.0, 12.0))] + random_cranes(range(n))
-    out = compare(cranes)
+    out = compare(cranes, engine)
     shortfall = np.array(out["shortfall"])
-    print(f"{out['slews']} slews on {len(cranes)} cranes, {time.perf_counter() - start:.0f} s")
+    print(f"{engine}: {out['slews']} slews on {len(cranes)} cranes, {time.perf_counter() - start:.0f} s")
     print(f"decided early: {out['decided']} ({out['decided'] / out['slews']:.0%}); simulated time"
           f" {out['early_s']:.0f} s of {out['full_s']:.0f} s ({out['early_s'] / out['full_s']:.0%})")
     print(f"verdicts that differ: {len(out['differ'])} {out['differ']}")

@@ -25,6 +25,8 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from early_stop import compare, random_cranes, shipped  # noqa: E402
 
+from .conftest import ENGINES  # noqa: E402
+
 
 @pytest.fixture(scope="module")
 def at60():
@@ -236,3 +238,17 @@ def test_an_envelope_with_early_stops_equals_one_without():
     # each scan's speed found was simulated again to its end: one more simulation per scan at most
     scans = 2 * sum(r.unshaped is not None for r in early.rows)
     assert whole.simulations <= early.simulations <= whole.simulations + scans
+
+
+@pytest.mark.parametrize("engine", [e for e in ENGINES if e.values[0].value == "mujoco"])
+def test_mujoco_stops_early_with_the_same_verdicts(engine):
+    """MuJoCo, the other whole-crane engine, on the lab crane at two radii and the AT-60
+    41 m boom at one (25-200 % of the drive max, both commands): the same verdicts, early
+    results bounds of the whole run's, and some slews decided early."""
+    cranes = [shipped("lab-crane.yaml", 0.9144, (0.6, 0.8)), shipped("at-60t.yaml", 41.0, (24.0,))]
+    out = compare(cranes, "mujoco")
+    assert out["slews"] == 30
+    assert out["differ"] == []
+    assert out["not_bounds"] == []
+    assert max(out["shortfall"]) <= ALLOWANCE
+    assert out["decided"] >= 0.5 * out["slews"]
