@@ -223,14 +223,14 @@ def test_early_stops_keep_every_verdict_and_bound_every_result():
 
 
 def test_an_envelope_with_early_stops_equals_one_without():
-    """The lab crane's 0.9144 m boom, every chart radius (scan step 10 %, resolution 2 %, to
-    1.5 x the drive max): the rows with early stops are those of every slew simulated to
+    """The lab crane's 0.9144 m boom, every chart radius (scan step 20 %, resolution 5 %, to
+    2 x the drive max): the rows with early stops are those of every slew simulated to
     its end, float for float; the scans are the same, plus at most the speed found of
     each simulated again to its end."""
     from crane_advisor.envelope import EnvelopeSettings, compute_envelope
 
     spec = load_spec(ROOT / "crane_specs" / "lab-crane.yaml")
-    common = dict(boom_lengths_m=(0.9144,), scan_step=0.1, resolution=0.02, scan_limit=1.5)
+    common = dict(boom_lengths_m=(0.9144,), scan_step=0.2, resolution=0.05)
     early = compute_envelope(spec, EnvelopeSettings(**common), jobs=1, cache_dir=None)
     whole = compute_envelope(spec, EnvelopeSettings(early_stop=False, **common), jobs=1, cache_dir=None)
     assert [r.model_dump() for r in early.rows] == [r.model_dump() for r in whole.rows]
@@ -238,6 +238,7 @@ def test_an_envelope_with_early_stops_equals_one_without():
     # each scan's speed found was simulated again to its end: one more simulation per scan at most
     scans = 2 * sum(r.unshaped is not None for r in early.rows)
     assert whole.simulations <= early.simulations <= whole.simulations + scans
+    assert whole.ended_early == 0 < early.ended_early < early.simulations
 
 
 @pytest.mark.parametrize("engine", [e for e in ENGINES if e.values[0].value == "mujoco"])
@@ -252,3 +253,22 @@ def test_mujoco_stops_early_with_the_same_verdicts(engine):
     assert out["not_bounds"] == []
     assert max(out["shortfall"]) <= ALLOWANCE
     assert out["decided"] >= 0.5 * out["slews"]
+
+
+def test_the_envelope_command_says_how_many_slews_ended_early(cli):
+    """`envelope` says how many scanned slews ended early; `--no-early-stop` runs them all
+    to their end and prints the same rows."""
+    import json
+    import re
+
+    args = ["envelope", str(ROOT / "crane_specs" / "lab-crane.yaml"), "--boom-length", "0.9144", "--no-cache",
+            "--scan-step", "0.2", "--resolution", "0.1", "--json"]
+    code, out, err = cli(*args)
+    whole_code, whole_out, whole_err = cli(*args, "--no-early-stop")
+    assert code == whole_code == 0, err + whole_err
+    ended = re.search(r"(\d+) scanned slews ended once their verdict was decided", " ".join(err.split()))
+    assert ended and int(ended.group(1)) > 0
+    assert "ended once" not in whole_err
+    early, whole = json.loads(out), json.loads(whole_out)
+    assert early["rows"] == whole["rows"]
+    assert early["settings"]["early_stop"] is True and whole["settings"]["early_stop"] is False

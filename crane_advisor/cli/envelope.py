@@ -297,10 +297,12 @@ def _run_envelopes(sweeps: list[tuple["Crane", "EnvelopeSettings"]], jobs: int |
         raise typer.Exit(130)
     for message in warnings:
         warning(message)
-    run, cached, repeated = (sum(getattr(r, name) for r in results) for name in ("simulations", "cached", "repeated"))
+    run, cached, repeated, early = (sum(getattr(r, name) for r in results)
+                                    for name in ("simulations", "cached", "repeated", "ended_early"))
     source = f"{cached} from the cache ({cache})" if cache else "no cache (--no-cache)"
     where = "" if scheduler is None else f" on {'a local cluster' if scheduler == 'local' else scheduler}"
-    err.print(f"{run} simulations run{where}, {source}, {repeated} repeated within this run", highlight=False)
+    ended = f"; {early} scanned slews ended once their verdict was decided" if early else ""
+    err.print(f"{run} simulations run{where}, {source}, {repeated} repeated within this run{ended}", highlight=False)
     return results
 
 

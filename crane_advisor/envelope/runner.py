@@ -283,7 +283,8 @@ def compute_envelopes(
         counts = counter.counts[n]
         envelopes.append(Envelope(crane=crane.name, spec_digest=crane.digest,
                                   max_speed_deg_s=crane.drive.max_speed_deg_s, settings=settings[n], rows=done,
-                                  simulations=counts["run"], cached=counts["cached"], repeated=counts["repeat"]))
+                                  simulations=counts["run"], cached=counts["cached"], repeated=counts["repeat"],
+                                  ended_early=counter.ended_early[n]))
     return envelopes
 
 

@@ -168,6 +168,7 @@ class Envelope(_Model):
     simulations: int = Field(default=0, exclude=True, description="simulations run in this call")
     cached: int = Field(default=0, exclude=True, description="simulations read from the cache")
     repeated: int = Field(default=0, exclude=True, description="repeats of a simulation within this call")
+    ended_early: int = Field(default=0, exclude=True, description="scanned slews that ended with their verdict decided")
 
     def to_dict(self) -> dict:
         """Plain data for JSON, SI units; every row with its derived speeds in rpm."""

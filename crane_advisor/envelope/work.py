@@ -71,13 +71,14 @@ def run_scan(task: Task, settings: EnvelopeSettings, max_speed: float,
     slew not be safe after all (the bound failed), the scan is run again with every slew
     to its end, and the task says so (``"bound_failed"``).
 
-    Returns the failure map, the :class:`ScanResult` and the simulations asked for."""
+    Returns the failure map, the :class:`ScanResult`, the simulations asked for and how
+    many of them ended early."""
     plan = task.plan
     assert plan.load_kg is not None
     base = SlewCase(plan.boom_length_m, plan.radius_m, plan.load_kg, max_speed, command=task.command,
                     shaper=settings.shaper, shaper_params=settings.shaper_params, start_deg=settings.start_deg,
                     end_deg=settings.end_deg)
-    out: dict[str, Any] = {"sims": 0}
+    out: dict[str, Any] = {"sims": 0, "ended_early": 0}
     whole: dict[float, SimRecord] = {}  # speed -> a slew simulated to its end
 
     def run(speed: float, early: bool) -> SimRecord:
@@ -87,6 +88,7 @@ def run_scan(task: Task, settings: EnvelopeSettings, max_speed: float,
         record = simulate(base.with_(speed_deg_s=speed, early_stop=early))
         if not early:
             whole[speed] = record
+        out["ended_early"] += record.decided_at_s is not None
         return record
 
     unshaped = task.command is CommandKind.UNSHAPED
@@ -127,6 +129,7 @@ class Counter:
         self.done = 0
         self.skipped = 0  # budget of the scans that ended before using it all
         self.counts = [{"run": 0, "cached": 0, "repeat": 0} for _ in range(sweeps)]
+        self.ended_early = [0] * sweeps  # scanned slews (run or cached) that ended with their verdict decided
         self.progress = progress
         self.warn = warn or _python_warning
         self.warned: list[str] = []
@@ -171,6 +174,7 @@ class Counter:
             self.warning(f"the rest-of-slew bound failed at boom {plan.boom_length_m:g} m, radius {plan.radius_m:g} m"
                          f" ({task.command.value}): that scan was run again with every slew to its end")
         with self._lock:
+            self.ended_early[task.sweep] += out.get("ended_early", 0)
             self.skipped += max(0, scan_budget(settings, task.command is CommandKind.UNSHAPED) - out["sims"])
             self._report()
 
