@@ -34,9 +34,8 @@ from ..processes import die_with_parent
 from ..slewing import SlewCase, slew_model
 from ..spec import CraneSpec
 from .cache import ResultCache, SimRecord, case_key, code_version
-from .scan import scan_budget
 from .settings import Envelope, EnvelopeRow, EnvelopeSettings, NotSimulated
-from .work import Counter, Task, lookup, run_scan
+from .work import Counter, Task, lookup, run_scan, task_budget
 
 __all__ = ["plan_cells", "compute_envelope", "compute_envelopes"]
 
@@ -253,7 +252,7 @@ def compute_envelopes(
     commands = (CommandKind.SHAPED, CommandKind.UNSHAPED)
     tasks = [Task(n, i, p, c) for n, rows in enumerate(plans) for i, p in enumerate(rows) if p.load_kg is not None
              for c in commands]
-    budget = sum(scan_budget(settings[t.sweep], t.command is CommandKind.UNSHAPED) for t in tasks)
+    budget = sum(task_budget(t, settings[t.sweep]) for t in tasks)
     counter = Counter(budget, len(sweeps), progress, warn)
     usable = ResultCache(cache_dir, warn=counter.warning).prepare()  # None: no cache, reported
     results: dict[tuple[int, int, CommandKind], dict[str, Any]] = {}

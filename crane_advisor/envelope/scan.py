@@ -96,10 +96,8 @@ def scan_max_safe_speed(
 
 
 def scan_budget(settings: EnvelopeSettings, failure_map: bool) -> int:
-    """Most simulations one scan with ``settings`` usually takes: every scan speed, the
-    bisection, the slew at the speed found simulated to its end, and the failure map's
-    speeds when ``failure_map``. (A scan whose early stops were proven wrong is run again,
-    past this budget.)"""
+    """Most simulations one scan with ``settings`` can take: every scan speed, the
+    bisection, and the failure map's speeds when ``failure_map``."""
     scan = int(math.floor(settings.scan_limit / settings.scan_step + 1e-9))
     bisection = int(math.ceil(math.log2(settings.scan_step / settings.resolution))) + 1
-    return scan + bisection + 1 + (len(settings.speed_fractions) if failure_map else 0)
+    return scan + bisection + (len(settings.speed_fractions) if failure_map else 0)

@@ -17,7 +17,7 @@ from .cache import SimRecord, _python_warning
 from .scan import round_speed, scan_budget, scan_max_safe_speed
 from .settings import EnvelopeRow, EnvelopeSettings, FailurePoint, ScanResult
 
-__all__ = ["Task", "Counter", "is_safe", "lookup", "run_scan"]
+__all__ = ["Task", "Counter", "is_safe", "lookup", "run_scan", "task_budget"]
 
 
 def lookup(key: str, memo: dict[str, SimRecord] | None, get: Callable[[str], SimRecord | None],
@@ -56,6 +56,15 @@ class Task:
     def key(self) -> tuple[int, int, CommandKind]:
         """(sweep, row, command): where the task's result goes."""
         return self.sweep, self.index, self.command
+
+
+def task_budget(task: Task, settings: EnvelopeSettings) -> int:
+    """Most simulations :func:`run_scan` usually asks for in ``task``: its scan's budget
+    (:func:`.scan.scan_budget`, the failure map's slews included when unshaped), and with
+    ``settings.early_stop`` the slew at the speed found simulated again to its end. (A scan
+    whose early stops were proven wrong is run again, past this budget.)"""
+    unshaped = task.command is CommandKind.UNSHAPED
+    return scan_budget(settings, unshaped) + (1 if settings.early_stop else 0)
 
 
 def run_scan(task: Task, settings: EnvelopeSettings, max_speed: float,
@@ -175,7 +184,7 @@ class Counter:
                          f" ({task.command.value}): that scan was run again with every slew to its end")
         with self._lock:
             self.ended_early[task.sweep] += out.get("ended_early", 0)
-            self.skipped += max(0, scan_budget(settings, task.command is CommandKind.UNSHAPED) - out["sims"])
+            self.skipped += max(0, task_budget(task, settings) - out["sims"])
             self._report()
 
     def _report(self) -> None:
