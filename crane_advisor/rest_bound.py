@@ -99,29 +99,20 @@ class Swing:
 
 @dataclass(frozen=True)
 class RestBound:
-    """The stability-margin floor of the rest of one slew (see the module docstring).
+    """The stability-margin floor of the rest of one slew of ``model`` (see the module
+    docstring).
 
     Build it with :meth:`of`; ask :meth:`floor` at any instant after the slew stopped.
     """
 
-    load: float  # kg
-    rope: float  # m
-    gravity: float  # m/s^2
-    tip_radius: float  # m
-    tip_height: float  # m
-    crane_weight: float  # N, the crane without its load
-    max_torque: float  # N m, the slew drive's
+    model: SlewModel
 
     @classmethod
     def of(cls, model: SlewModel, case: SlewCase) -> "RestBound | None":
         """The bound for ``model`` (None where it does not apply: rigging, hoisting or wind)."""
         if model.rigging_length is not None or model.hoist_rate or case.wind_force_n:
             return None
-        crane, pose = model.crane, model.pose
-        masses, _ = crane.fixed_masses(pose, 0.0)
-        return cls(load=model.load, rope=model.rope_length, gravity=crane.gravity, tip_radius=pose.tip_r,
-                   tip_height=pose.tip_z, crane_weight=float(masses.sum()) * crane.gravity,
-                   max_torque=crane.drive.max_torque_n_m)
+        return cls(model)
 
     def swing_limit(self, energy: float, rate: float) -> float | None:
         """The largest swing (rad) the rest can reach from swing ``energy`` (J, relative to
@@ -130,45 +121,52 @@ class RestBound:
 
         Examples
         --------
-        >>> bound = RestBound(1.0, 1.0, 9.81, 1.0, 2.0, 100.0, 1e3)
-        >>> theta = math.radians(10.0)
-        >>> energy = 9.81 * (1 - math.cos(theta))  # at rest at 10 deg
+        >>> from crane_advisor import Crane, load_spec
+        >>> from crane_advisor.slewing import SlewCase, slew_model
+        >>> crane = Crane.from_spec(load_spec("crane_specs/lab-crane.yaml"))
+        >>> bound = RestBound(slew_model(crane, SlewCase(0.9144, 0.6, 0.4, 20.0)))
+        >>> m, g, rope = 0.4, crane.gravity, crane.rope_length
+        >>> energy = m * g * rope * (1 - math.cos(math.radians(10.0)))  # at rest at 10 deg
         >>> round(math.degrees(bound.swing_limit(energy, 0.0)), 2)  # + the held boom's allowance
-        10.08
+        10.06
         """
-        root = math.sqrt(max(energy, 0.0)) + math.sqrt(self.load / 2) * self.tip_radius * (
-            abs(rate) + HOLD_RATE_VARIATION)
-        ratio = root**2 / (self.load * self.gravity * self.rope)
+        model = self.model
+        radius = model.pose.tip_r
+        root = math.sqrt(max(energy, 0.0)) + math.sqrt(model.load / 2) * radius * (abs(rate) + HOLD_RATE_VARIATION)
+        ratio = root**2 / (model.load * model.crane.gravity * model.rope_length)
         return None if ratio >= 1.0 else math.acos(1.0 - ratio)
 
-    def reach(self, swing: Swing, rate: float, normals: np.ndarray, omega_n: float, remaining: float) -> np.ndarray:
+    def reach(self, swing: Swing, rate: float, normals: np.ndarray, remaining: float) -> np.ndarray:
         """How far (m) the load can get outward across each line of outward unit
         ``normals`` ((k, 2)) in the ``remaining`` s, from ``swing`` with the boom at slew
         ``rate`` (rad/s) and held (the direction bullet of the module docstring).
 
         Examples
         --------
-        >>> bound = RestBound(1.0, 1.0, 9.81, 1.0, 2.0, 100.0, 1e3)
-        >>> planar = Swing(0.0, (0.1, 0.0), (0.0, 0.0))  # at rest 0.1 m out along x: 5 % and the kick
-        >>> np.round(bound.reach(planar, 0.0, np.array([[1.0, 0.0], [0.0, 1.0]]), 3.13, 10.0), 4)
-        array([0.1064, 0.0014])
+        >>> from crane_advisor import Crane, load_spec
+        >>> from crane_advisor.slewing import SlewCase, slew_model
+        >>> crane = Crane.from_spec(load_spec("crane_specs/lab-crane.yaml"))
+        >>> bound = RestBound(slew_model(crane, SlewCase(0.9144, 0.6, 0.4, 20.0)))
+        >>> planar = Swing(0.0, (0.05, 0.0), (0.0, 0.0))  # at rest 5 cm out along x: 5 % and the kick
+        >>> np.round(bound.reach(planar, 0.0, np.array([[1.0, 0.0], [0.0, 1.0]]), 5.0), 4)
+        array([0.0531, 0.0006])
         """
+        model = self.model
+        omega_n = model.omega_n
         offset, velocity = np.asarray(swing.offset), np.asarray(swing.velocity) / omega_n
         ellipse = np.column_stack([offset, velocity])  # x(t) = offset cos(w t) + velocity / w sin(w t)
         axes = np.linalg.svd(ellipse, compute_uv=False)  # semi-axes a >= b, m
-        turn = 2.0 * 3.0 / 8.0 * axes[0] * axes[1] / self.rope**2 * omega_n * remaining  # twice Airy's, rad
-        held = self.tip_radius * (abs(rate) + HOLD_RATE_VARIATION) / omega_n  # the held boom's kick, m
+        turn = 2.0 * 3.0 / 8.0 * axes[0] * axes[1] / model.rope_length**2 * omega_n * remaining  # twice Airy's, rad
+        held = model.pose.tip_r * (abs(rate) + HOLD_RATE_VARIATION) / omega_n  # the held boom's kick, m
         return np.asarray(REACH_FACTOR * (np.linalg.norm(normals @ ellipse, axis=1) + axes[0] * turn) + held)
 
-    def floor(self, model: SlewModel, alpha: float, swing: Swing, rate: float, remaining: float) -> float:
+    def floor(self, alpha: float, swing: Swing, rate: float, remaining: float) -> float:
         """Lower bound on the stability margin from now on, less :data:`ALLOWANCE`;
         ``-inf`` when there is none (the swing could pass 90 deg, the rope's pull could
         overpower the holding drive, or the crane is not statically stable here).
 
         Parameters
         ----------
-        model : SlewModel
-            The slew's model (its crane, pose and static margin).
         alpha : float
             The boom's slew angle now, rad.
         swing : Swing
@@ -185,7 +183,9 @@ class RestBound:
         theta_max = self.swing_limit(swing.energy, rate)
         if theta_max is None:
             return -math.inf
-        m, g, rope, h = self.load, self.gravity, self.rope, self.tip_height
+        model = self.model
+        crane, pose = model.crane, model.pose
+        m, g, rope, h = model.load, crane.gravity, model.rope_length, pose.tip_z
         energy_max = m * g * rope * (1.0 - math.cos(theta_max))
         edges = np.linspace(0.0, theta_max, THETA_INTERVALS + 1)
         lo, hi = edges[:-1], edges[1:]
@@ -193,11 +193,10 @@ class RestBound:
         t_lo = m * g * np.cos(hi)
         vertical = np.stack([t_lo * np.cos(hi), t_lo * np.cos(lo), t_hi * np.cos(hi), t_hi * np.cos(lo)])
         v_lo, v_hi = vertical.min(axis=0), vertical.max(axis=0)  # T cos(theta) on each piece
-        crane, pose = model.crane, model.pose
         tangent = np.array([[-math.sin(alpha), math.cos(alpha)]])  # the slew direction at the tip
-        reach = self.reach(swing, rate, np.vstack([crane.polygon.normals, tangent]), model.omega_n, remaining)
+        reach = self.reach(swing, rate, np.vstack([crane.polygon.normals, tangent]), remaining)
         # the drive must hold the boom against the rope's pull along the slew direction at the tip
-        if float(t_hi[0]) * min(math.sin(theta_max), reach[-1] / rope) * self.tip_radius >= self.max_torque:
+        if float(t_hi[0]) * min(math.sin(theta_max), reach[-1] / rope) * pose.tip_r >= crane.drive.max_torque_n_m:
             return -math.inf
         across = np.minimum(np.sin(hi)[:, None], reach[None, :-1] / rope)  # (piece, edge)
         sideways = np.maximum(np.abs(t_lo), np.abs(t_hi))[:, None] * across  # |T| x reach / l
@@ -209,7 +208,7 @@ class RestBound:
         tip = pose.tip_r * np.column_stack([np.cos(angles), np.sin(angles)])
         d_c = crane.polygon.distances(cog)[:, None, :]  # (angle, 1, edge)
         d_t = crane.polygon.distances(tip)[:, None, :]
-        w = self.crane_weight
+        w = float(masses.sum()) * g  # the crane without its load, N
         numerator = (w * d_c + np.minimum(v_lo[None, :, None] * d_t, v_hi[None, :, None] * d_t)
                      - (sideways * h)[None, :, :])
         cop = np.where(numerator >= 0, numerator / (w + v_hi)[None, :, None], numerator / (w + v_lo)[None, :, None])
@@ -288,7 +287,7 @@ class EarlyStop:
             return False
         self.next_step = step + self.every
         now = swing()
-        self.floor = self.bound.floor(self.model, alpha, now, rate, (self.steps - step) * self.model.dt)
+        self.floor = self.bound.floor(alpha, now, rate, (self.steps - step) * self.model.dt)
         limit = self.bound.swing_limit(now.energy, rate)
         self.swing = math.nan if limit is None else math.degrees(limit)
         return self.floor >= self.needed

@@ -55,7 +55,7 @@ def test_floor_at_rest_is_the_static_margin(at60, monkeypatch):
     bound = RestBound.of(model, case)
     monkeypatch.setattr(rest_bound, "HOLD_RATE_VARIATION", 0.0)
     alpha = math.radians(180.0)
-    floor = bound.floor(model, alpha, Swing(0.0, (0.0, 0.0), (0.0, 0.0)), 0.0, 20.0)
+    floor = bound.floor(alpha, Swing(0.0, (0.0, 0.0), (0.0, 0.0)), 0.0, 20.0)
     assert floor + ALLOWANCE == pytest.approx(1.0, abs=1e-3)
     assert floor + ALLOWANCE <= 1.0 + 1e-12
 
@@ -123,7 +123,7 @@ def test_floor_lies_below_the_free_swing_integrated_apart(at60, amplitude, acros
     r, tension = _free_swing(model, offset, velocity, seconds)
     rest = 0.5 * m * float(velocity @ velocity) + m * g * (rope - math.sqrt(rope**2 - a * a))
     swing = Swing(rest, tuple(offset), tuple(velocity))
-    floor = bound.floor(model, alpha, swing, 0.0, seconds) + ALLOWANCE
+    floor = bound.floor(alpha, swing, 0.0, seconds) + ALLOWANCE
     assert floor > -math.inf
     truth = min(_balance_margin(model, alpha, r[i], tension[i]) for i in range(0, len(r), 4))
     assert floor <= truth + 1e-9, (floor, truth)
@@ -147,9 +147,9 @@ def test_reach_covers_the_precessing_ellipse(at60):
     normals = np.column_stack([np.cos(angles), np.sin(angles)])
     truth = (r[:, :2] @ normals.T).max(axis=0)
     swing = Swing(0.0, offset, velocity)  # the energy does not enter the reach
-    assert (bound.reach(swing, 0.0, normals, model.omega_n, seconds) >= truth).all()
+    assert (bound.reach(swing, 0.0, normals, seconds) >= truth).all()
     across = normals[6:7]  # the minor axis
-    linear = bound.reach(swing, 0.0, across, model.omega_n, 0.0)[0]  # no time left: no turn
+    linear = bound.reach(swing, 0.0, across, 0.0)[0]  # no time left: no turn
     assert linear < truth[6]
 
 
@@ -163,9 +163,9 @@ def test_the_drive_that_cannot_hold_the_boom_gives_no_floor(at60):
     alpha, a = math.radians(150.0), rope * math.sin(math.radians(15.0))
     energy = m * g * rope * (1 - math.cos(math.radians(15.0)))
     across = Swing(energy, (-a * math.sin(alpha), a * math.cos(alpha)), (0.0, 0.0))
-    assert bound.floor(model, alpha, across, 0.0, 20.0) == -math.inf
+    assert bound.floor(alpha, across, 0.0, 20.0) == -math.inf
     along = Swing(energy, (a * math.cos(alpha), a * math.sin(alpha)), (0.0, 0.0))
-    assert bound.floor(model, alpha, along, 0.0, 20.0) > 0
+    assert bound.floor(alpha, along, 0.0, 20.0) > 0
 
 
 def test_an_early_stop_waits_for_the_command_the_target_and_the_stopped_boom(at60):
