@@ -292,25 +292,35 @@ def _integrate(rates: np.ndarray, dt: float, alpha0: float, radius: float, heigh
             omega, acc, ca, sa, qx, qy, lam * rx / length, lam * ry / length, lam * rz / length, height, length,
             load, g, edges, parts, static, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge)
 
-        out[n, 0] = (k + 1) * dt
-        out[n, 1] = alpha
-        out[n, 2] = omega
-        out[n, 3] = rx
-        out[n, 4] = ry
-        out[n, 5] = rz
-        out[n, 6] = phi
-        out[n, 7] = margin
-        out[n, 8] = stability
-        out[n, 9] = tau
-        out[n, 10] = weight
-        out[n, 11] = copx
-        out[n, 12] = copy
+        _record(out, n, (k + 1) * dt, alpha, omega, rx, ry, rz, phi, margin, stability, tau, weight, copx, copy)
         n += 1
         if tip_index < 0 and phi > tip_tilt:
             tip_index = n - 1
             if stop_on_tip:
                 break
     return n, tip_index
+
+
+@numba.njit(cache=True, inline="always")
+def _record(out: np.ndarray, n: int, time: float, alpha: float, omega: float, rx: float, ry: float, rz: float,
+            phi: float, margin: float, stability: float, tau: float, weight: float, copx: float, copy: float) -> None:
+    """Row ``n`` of an integrator's record: time (s), slew angle (rad) and rate (rad/s), the
+    rope vector tip -> load (with rigging, -> hook; m), carrier tilt (rad), margin (m),
+    stability margin, drive torque (N m), ground reaction (N) and its centre of pressure (m);
+    the double pendulum adds the rigging's vector after them."""
+    out[n, 0] = time
+    out[n, 1] = alpha
+    out[n, 2] = omega
+    out[n, 3] = rx
+    out[n, 4] = ry
+    out[n, 5] = rz
+    out[n, 6] = phi
+    out[n, 7] = margin
+    out[n, 8] = stability
+    out[n, 9] = tau
+    out[n, 10] = weight
+    out[n, 11] = copx
+    out[n, 12] = copy
 
 
 @numba.njit(cache=True, inline="always")
@@ -447,19 +457,7 @@ def _integrate_double(rates: np.ndarray, dt: float, alpha0: float, radius: float
             omega, acc, ca, sa, qx, qy, mu1 * r1x, mu1 * r1y, mu1 * r1z, height, rope, load, g, edges, parts,
             static, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge)
 
-        out[n, 0] = (k + 1) * dt
-        out[n, 1] = alpha
-        out[n, 2] = omega
-        out[n, 3] = r1x
-        out[n, 4] = r1y
-        out[n, 5] = r1z
-        out[n, 6] = phi
-        out[n, 7] = margin
-        out[n, 8] = stability
-        out[n, 9] = tau
-        out[n, 10] = weight
-        out[n, 11] = copx
-        out[n, 12] = copy
+        _record(out, n, (k + 1) * dt, alpha, omega, r1x, r1y, r1z, phi, margin, stability, tau, weight, copx, copy)
         out[n, 13] = y[6] - y[0]
         out[n, 14] = y[7] - y[1]
         out[n, 15] = y[8] - y[2]
