@@ -272,3 +272,33 @@ def test_the_envelope_command_says_how_many_slews_ended_early(cli):
     early, whole = json.loads(out), json.loads(whole_out)
     assert early["rows"] == whole["rows"]
     assert early["settings"]["early_stop"] is True and whole["settings"]["early_stop"] is False
+
+
+def test_a_scan_whose_early_stops_were_wrong_is_run_again_to_the_end():
+    """The envelope's safety net, with made-up records: early-stopped slews all say safe, but
+    simulated to their end every slew above 0.5 x the drive max tips. The slew at the speed
+    the early scan found is run to its end, is not safe, and the scan is run again with
+    every slew to its end: it reports what those say (0.5 x max), and the task is reported."""
+    from crane_advisor.commands import CommandKind
+    from crane_advisor.envelope.cache import SimRecord
+    from crane_advisor.envelope.settings import EnvelopeRow, EnvelopeSettings
+    from crane_advisor.envelope.work import Counter, Task, run_scan
+
+    max_speed = 10.0
+
+    def simulate(case):
+        tipped = not case.early_stop and case.speed_deg_s > 0.5 * max_speed + 1e-9
+        return SimRecord(tipped=tipped, reached_target=not tipped, min_stability_margin=-1.0 if tipped else 0.8,
+                         peak_swing_deg=1.0, completion_time_s=None if tipped else 9.0, residual_swing_deg=0.5,
+                         refined=False, unresolved=False, decided_at_s=5.0 if case.early_stop else None)
+
+    settings = EnvelopeSettings(scan_step=0.1, resolution=0.05)
+    task = Task(0, 0, EnvelopeRow(boom_length_m=0.9144, radius_m=0.6, load_kg=0.4, rated_load_kg=0.4),
+                CommandKind.SHAPED)
+    out = run_scan(task, settings, max_speed, simulate)
+    assert out["bound_failed"] is True
+    assert out["scan"].max_safe_speed_deg_s == pytest.approx(0.5 * max_speed)
+    assert out["scan"].min_stability_margin == 0.8 and out["scan"].completion_time_s == 9.0  # a whole run's
+    warnings = []
+    Counter(1, 1, None, warnings.append).task_done(task, out, settings)
+    assert len(warnings) == 1 and "run again with every slew to its end" in warnings[0]
