@@ -60,3 +60,36 @@ def test_the_tall_rough_terrain_crane_rocks_and_lands_in_both_engines(radius):
     pendulum, pybullet = simulate(crane, case, "pendulum"), simulate(crane, case, "pybullet")
     assert not pybullet.tipped and pybullet.lift_off_time_s is not None  # it does rock
     assert pendulum.tipped == pybullet.tipped
+
+
+LTM = Path(__file__).resolve().parents[1] / "crane_specs" / "ltm-1050-3.1.yaml"
+
+
+@pytest.mark.parametrize("rigging", [None, 2.0], ids=["one-pendulum", "hook-and-rigging"])
+@pytest.mark.parametrize("speed, tipped", [(24.5, False), (26.0, True)])
+def test_the_rocking_carrier_moves_the_boom_tip_under_the_load(speed, tipped, rigging):
+    """The LTM 1050-3.1 at 11.4 m / 7 m with its rated 21.5 t, unshaped at about three times
+    its drive max: the carrier lifts and rocks, and the load drags the braking slew drive.
+    PyBullet and MuJoCo tip between 25.75 and 25.84 deg/s (bisected to 0.5 %). The
+    reduced-order engine tipped from 24.36 deg/s while its rocking carrier left the boom tip,
+    the load below it and the slewing parts where they stood; with the tip moving out by
+    height x tilt under the load and the drive meeting the rocking's gravity and d'Alembert
+    torques it tips from 25.21 deg/s. 24.5 deg/s lies 0.6 % above the old threshold and 2.7 %
+    below the new one (peak tilts: reduced-order 0.231, PyBullet 0.214 deg against the
+    0.25 deg of a tip-over), 26.0 deg/s above both engines' thresholds. The same with a 500 kg
+    hook block on 4 m of rope and the payload 2 m below it (the double pendulum, at 4 ms to
+    resolve its second mode): peak tilts 0.230 and 0.210 deg at 24.5 deg/s."""
+    from crane_advisor import Crane, load_spec
+    from crane_advisor.dynamics.case import SlewCase
+    from crane_advisor.engines import simulate
+
+    crane = Crane.from_spec(load_spec(LTM))
+    case = SlewCase(11.4, 7.0, 21500.0, speed)
+    if rigging is not None:
+        crane = crane.with_hoist(rope_length=crane.rope_length - rigging, rigging_length=rigging, hook_mass=500.0)
+        case = case.with_(time_step_s=0.004)
+    pendulum, pybullet = simulate(crane, case, "pendulum"), simulate(crane, case, "pybullet")
+    assert pendulum.lift_off_time_s is not None and pybullet.lift_off_time_s is not None
+    assert (pendulum.outcome.value, pybullet.outcome.value) == (("tipped",) * 2 if tipped else ("lifted",) * 2)
+    # the tilt the reduced-order engine reaches is within 10 % of PyBullet's (it was 21 % above it at 24 deg/s)
+    assert pendulum.max_carrier_tilt_deg == pytest.approx(pybullet.max_carrier_tilt_deg, rel=0.10)

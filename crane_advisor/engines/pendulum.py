@@ -40,10 +40,9 @@ Physics, per step dt:
   [[L^2/m_h, -r_1.r_2/m_h], [-r_1.r_2/m_h, l^2 (1/m_h + 1/m_p)]] mu
   = [r_1.(g - q'') + ``|r_1'|^2``, r_2.f + ``|r_2'|^2``]. After the step the hook is projected
   back onto its rope, then the payload onto its rigging. The crane feels the rope's
-  tension mu_1 L at the tip: the drive's reaction torque and the ground reaction use it
-  (with L for the rope's pivoting line in the rocking), and the load counts at the tip for
-  the rocking. Its own integrator (:func:`integrate_double`), so the one-pendulum path is
-  untouched.
+  tension mu_1 L at the tip: the drive's reaction torque and the ground reaction use it,
+  and the load counts at the tip for the rocking. Its own integrator
+  (:func:`integrate_double`), so the one-pendulum path is untouched.
 * out of level (the crane's slope) g is the tilted gravity ``(g_x, g_y, g_z)`` of
   :attr:`~crane_advisor.dynamics.model.SlewModel.gravity` everywhere above: the load's
   acceleration and tension, its rest along g (and the wind), the rigid parts' weights in the
@@ -57,7 +56,15 @@ Physics, per step dt:
   and the rope tension at the tip; its centre of pressure gives the margin. When
   it would lie outside a tipping line the crane rotates about that line,
   I_e phi'' = -(net restoring moment), until it lands again or passes the tip-over
-  tilt.
+  tilt. The rocking moves the boom tip, ``height`` up, out across the line by height x phi:
+  the load (one pendulum or two) is integrated below the moving tip (its offset, velocity and
+  acceleration at the step's start carried through the step), so the rope's lean towards
+  the moved tip is in its force on the crane, and the drive meets gravity's component g phi
+  out across the line and the rocking's d'Alembert force -m z phi'' on the slewing parts,
+  torque (sum m r (g phi - z phi''))(cos(alpha) n_y - sin(alpha) n_x)
+  (:func:`~crane_advisor.engines.pendulum_single.rocking`). Standing, every added term is an
+  exact zero: the same numbers. (Without it the LTM 1050-3.1's tip-over at 11.4 m / 7 m came
+  5.7 % below PyBullet's and MuJoCo's, with it 2.4 %.)
 * elastic ground (:mod:`crane_advisor.statics.subgrade`: each pad a spring k = k_s A): the
   carrier, rigid, stands on the pads' springs; quasi-statically (the springs' bounce, some
   10 Hz on the AT-60 on sand, is far faster than the swing) it tilts by the slope s that

@@ -11,7 +11,7 @@ import math
 import numba
 import numpy as np
 
-from crane_advisor.engines.pendulum_single import ground_and_rock, record_row
+from crane_advisor.engines.pendulum_single import ground_and_rock, record_row, rocking
 
 
 @numba.njit(cache=True)
@@ -28,6 +28,7 @@ def integrate_double(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
     n_total = rates.shape[0]
     gx, gy, gz = gravity
     arm = parts[1][0] * parts[1][1] + parts[2][0] * parts[2][1]  # the slewing parts' moment along the boom, kg m
+    arm_z = parts[1][0] * parts[1][1] * parts[1][3] + parts[2][0] * parts[2][1] * parts[2][3]  # kg m^2
     load = hook + payload
     alpha = alpha0
     omega = 0.0
@@ -50,22 +51,29 @@ def integrate_double(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
         y[6], y[7], y[8] = y[0] + dx * scale, y[1] + dy * scale, y[2] + gz * scale
     phi = 0.0
     phi_dot = 0.0
+    phi_ddot = 0.0
     edge = -1
     tip_index = -1
     n = 0
     for k in range(n_total):
         target = min(max(rates[k] + gain * (angle_ref[k] - alpha), -cap), cap)
+        rock, rock_torque = rocking(edges, edge, height, phi, phi_dot, phi_ddot, ca, sa, gravity[2], arm, arm_z)
         alpha, omega, tau, acc = _advance_double(y, alpha, omega, target, dt, radius, height, rope, rigging,
-                                                 hook, payload, gravity, arm, inertia, tau_max, wind, ramp_step)
+                                                 hook, payload, gravity, arm, inertia, tau_max, wind, ramp_step,
+                                                 rock, rock_torque)
         ca, sa = math.cos(alpha), math.sin(alpha)
         qx, qy = radius * ca, radius * sa
-        qddx = -radius * omega * omega * ca - radius * acc * sa
-        qddy = -radius * omega * omega * sa + radius * acc * ca
-        r1x, r1y, r1z = y[0] - qx, y[1] - qy, y[2] - height
-        mu1, _ = _tensions(y, alpha, omega, qddx, qddy, radius, height, rope, rigging, hook, payload, gravity, wind)
+        tip = _moved(rock, dt)
+        qddx = -radius * omega * omega * ca - radius * acc * sa + tip[4]
+        qddy = -radius * omega * omega * sa + radius * acc * ca + tip[5]
+        r1x, r1y, r1z = y[0] - qx - tip[0], y[1] - qy - tip[1], y[2] - height
+        mu1, _ = _tensions(y, alpha, omega, qddx, qddy, radius, height, rope, rigging, hook, payload, gravity, wind,
+                           tip)
+        was = phi_dot
         phi, phi_dot, edge, margin, stability, weight, copx, copy = ground_and_rock(
-            omega, acc, ca, sa, qx, qy, mu1 * r1x, mu1 * r1y, mu1 * r1z, height, rope, load, gravity, edges, parts,
+            omega, acc, ca, sa, qx, qy, mu1 * r1x, mu1 * r1y, mu1 * r1z, height, load, gravity, edges, parts,
             static, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge, ground)
+        phi_ddot = (phi_dot - was) / dt
 
         record_row(out, n, (k + 1) * dt, alpha, omega, r1x, r1y, r1z, phi, margin, stability, tau, weight, copx, copy)
         out[n, 13] = mu1 * (r1y * ca - r1x * sa)  # the rope's pull on the tip across the boom
@@ -83,17 +91,19 @@ def integrate_double(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
 @numba.njit(cache=True, inline="always")
 def _tensions(y: np.ndarray, alpha: float, omega: float, qddx: float, qddy: float, radius: float, height: float,
               rope: float, rigging: float, hook: float, payload: float, gravity: tuple,
-              wind: float) -> tuple[float, float]:
+              wind: float, tip: tuple) -> tuple[float, float]:
     """The rope's and the rigging's tension per unit length, N/m (mu_1, mu_2: the force
     on the hook is -mu_1 r_1 + mu_2 r_2, on the payload -mu_2 r_2), for the state ``y``
     with the tip at slew angle ``alpha``, rate ``omega`` and acceleration ``(qddx, qddy)``:
     the 2 x 2 system of the two constraints' accelerations, r_1.r_1'' + |r_1'|^2 = 0 and
     r_2.r_2'' + |r_2'|^2 = 0 (r_1 tip -> hook, r_2 hook -> payload), under ``gravity`` (m/s^2,
-    carrier frame; it acts on both and drops out of the rigging's)."""
+    carrier frame; it acts on both and drops out of the rigging's), the tip moved by the
+    carrier's rocking by ``tip`` (offset m and velocity m/s, x and y: :func:`_moved`; its
+    acceleration is in ``(qddx, qddy)``)."""
     gx, gy, gz = gravity
     ca, sa = math.cos(alpha), math.sin(alpha)
-    r1x, r1y, r1z = y[0] - radius * ca, y[1] - radius * sa, y[2] - height
-    w1x, w1y, w1z = y[3] + radius * omega * sa, y[4] - radius * omega * ca, y[5]
+    r1x, r1y, r1z = y[0] - radius * ca - tip[0], y[1] - radius * sa - tip[1], y[2] - height
+    w1x, w1y, w1z = y[3] + radius * omega * sa - tip[2], y[4] - radius * omega * ca - tip[3], y[5]
     r2x, r2y, r2z = y[6] - y[0], y[7] - y[1], y[8] - y[2]
     w2x, w2y, w2z = y[9] - y[3], y[10] - y[4], y[11] - y[5]
     # mu_1 L^2 / m_h - mu_2 (r_1.r_2) / m_h = r_1.(g - q'') + |r_1'|^2
@@ -110,17 +120,19 @@ def _tensions(y: np.ndarray, alpha: float, omega: float, qddx: float, qddy: floa
 @numba.njit(cache=True, inline="always")
 def _double_rates(y: np.ndarray, tau: float, alpha: float, omega: float, acc: float, radius: float, height: float,
                   rope: float, rigging: float, hook: float, payload: float, gravity: tuple,
-                  wind: float) -> np.ndarray:
+                  wind: float, rock: tuple) -> np.ndarray:
     """d``y``/dt of hook and payload (``y`` as in :func:`integrate_double`) at ``tau`` s
-    into a step whose tip moves with constant slew acceleration ``acc``."""
+    into a step whose tip moves with constant slew acceleration ``acc`` and is moved by the
+    carrier's rocking ``rock`` (at the step's start, as :func:`~crane_advisor.engines.pendulum_single.rocking`)."""
     a = alpha + omega * tau + 0.5 * acc * tau * tau
     w = omega + acc * tau
     ca, sa = math.cos(a), math.sin(a)
-    qddx = -radius * w * w * ca - radius * acc * sa
-    qddy = -radius * w * w * sa + radius * acc * ca
-    mu1, mu2 = _tensions(y, a, w, qddx, qddy, radius, height, rope, rigging, hook, payload, gravity, wind)
+    tip = _moved(rock, tau)
+    qddx = -radius * w * w * ca - radius * acc * sa + tip[4]
+    qddy = -radius * w * w * sa + radius * acc * ca + tip[5]
+    mu1, mu2 = _tensions(y, a, w, qddx, qddy, radius, height, rope, rigging, hook, payload, gravity, wind, tip)
     gx, gy, gz = gravity
-    r1x, r1y, r1z = y[0] - radius * ca, y[1] - radius * sa, y[2] - height
+    r1x, r1y, r1z = y[0] - radius * ca - tip[0], y[1] - radius * sa - tip[1], y[2] - height
     r2x, r2y, r2z = y[6] - y[0], y[7] - y[1], y[8] - y[2]
     d = np.empty(12)
     d[0:3] = y[3:6]
@@ -137,43 +149,50 @@ def _double_rates(y: np.ndarray, tau: float, alpha: float, omega: float, acc: fl
 @numba.njit(cache=True)
 def _advance_double(y: np.ndarray, alpha: float, omega: float, rate: float, dt: float, radius: float,
                     height: float, rope: float, rigging: float, hook: float, payload: float, gravity: tuple, arm: float,
-                    inertia: float, tau_max: float, wind: float, ramp_step: float) -> tuple[float, float, float, float]:
+                    inertia: float, tau_max: float, wind: float, ramp_step: float, rock: tuple,
+                    rock_torque: float) -> tuple[float, float, float, float]:
     """One step of the drive and the double pendulum, ``y`` in place (as :func:`_advance`:
     the drive torque from the rope's tension at the step start and the load's share of the
     inertia the drive meets, RK4 with the tip at
     constant acceleration, then the rope and the rigging projected back onto their
     lengths, the rope first); out of level gravity's torque on the slewing parts (moment
-    ``arm`` kg m along the boom) about the tilted slew axis adds to the rope's. Returns the
-    new slew angle and rate, the torque and the acceleration."""
+    ``arm`` kg m along the boom) about the tilted slew axis adds to the rope's, and the
+    carrier's rocking ``rock`` moves the tip and adds ``rock_torque`` N m (:func:`_advance`'s).
+    Returns the new slew angle and rate, the torque and the acceleration."""
     ca, sa = math.cos(alpha), math.sin(alpha)
-    qx, qy = radius * ca, radius * sa
+    qx, qy = radius * ca + rock[0], radius * sa + rock[1]
     # the rope's tension for zero drive acceleration (centripetal only) sets tau_rope
-    mu1, _ = _tensions(y, alpha, omega, -radius * omega * omega * ca, -radius * omega * omega * sa, radius,
-                       height, rope, rigging, hook, payload, gravity, wind)
-    tau_rope = qx * mu1 * (y[1] - qy) - qy * mu1 * (y[0] - qx) + arm * (ca * gravity[1] - sa * gravity[0])
+    mu1, _ = _tensions(y, alpha, omega, -radius * omega * omega * ca + rock[4], -radius * omega * omega * sa + rock[5],
+                       radius, height, rope, rigging, hook, payload, gravity, wind, rock)
+    tau_rope = (qx * mu1 * (y[1] - qy) - qy * mu1 * (y[0] - qx) + arm * (ca * gravity[1] - sa * gravity[0])
+                + rock_torque)
     target = omega + min(max(rate - omega, -ramp_step), ramp_step)  # the controls' ramp
     # the tension is linear in the tip's acceleration: at a unit drive acceleration (R e_t more)
     # the rope's torque changes by -(the load's share of the inertia the drive meets)
-    unit, _ = _tensions(y, alpha, omega, -radius * omega * omega * ca - radius * sa,
-                        -radius * omega * omega * sa + radius * ca, radius, height, rope, rigging, hook, payload,
-                        gravity, wind)
+    unit, _ = _tensions(y, alpha, omega, -radius * omega * omega * ca - radius * sa + rock[4],
+                        -radius * omega * omega * sa + radius * ca + rock[5], radius, height, rope, rigging, hook,
+                        payload, gravity, wind, rock)
     felt = inertia - (unit - mu1) * (qx * (y[1] - qy) - qy * (y[0] - qx))
     needed = felt * (target - omega) / dt - tau_rope
     tau = min(max(needed, -tau_max), tau_max)
     acc = (tau + tau_rope) / felt
 
     h = 0.5 * dt
-    k1 = _double_rates(y, 0.0, alpha, omega, acc, radius, height, rope, rigging, hook, payload, gravity, wind)
-    k2 = _double_rates(y + h * k1, h, alpha, omega, acc, radius, height, rope, rigging, hook, payload, gravity, wind)
-    k3 = _double_rates(y + h * k2, h, alpha, omega, acc, radius, height, rope, rigging, hook, payload, gravity, wind)
-    k4 = _double_rates(y + dt * k3, dt, alpha, omega, acc, radius, height, rope, rigging, hook, payload, gravity, wind)
+    k1 = _double_rates(y, 0.0, alpha, omega, acc, radius, height, rope, rigging, hook, payload, gravity, wind, rock)
+    k2 = _double_rates(y + h * k1, h, alpha, omega, acc, radius, height, rope, rigging, hook, payload, gravity, wind,
+                       rock)
+    k3 = _double_rates(y + h * k2, h, alpha, omega, acc, radius, height, rope, rigging, hook, payload, gravity, wind,
+                       rock)
+    k4 = _double_rates(y + dt * k3, dt, alpha, omega, acc, radius, height, rope, rigging, hook, payload, gravity, wind,
+                       rock)
     y += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
     alpha = alpha + omega * dt + 0.5 * acc * dt * dt
     omega = omega + acc * dt
     # project back: the hook onto its rope about the tip, then the payload onto its rigging
     ca, sa = math.cos(alpha), math.sin(alpha)
-    hook_x, hook_v = _project(y[0:3], y[3:6], np.array([radius * ca, radius * sa, height]),
-                              np.array([-radius * omega * sa, radius * omega * ca, 0.0]), rope)
+    tip = _moved(rock, dt)
+    hook_x, hook_v = _project(y[0:3], y[3:6], np.array([radius * ca + tip[0], radius * sa + tip[1], height]),
+                              np.array([-radius * omega * sa + tip[2], radius * omega * ca + tip[3], 0.0]), rope)
     y[6:9], y[9:12] = _project(y[6:9], y[9:12], hook_x, hook_v, rigging)
     y[0:3], y[3:6] = hook_x, hook_v
     return alpha, omega, tau, acc
@@ -190,3 +209,12 @@ def _project(p: np.ndarray, v: np.ndarray, anchor: np.ndarray, anchor_v: np.ndar
     w = v - anchor_v
     w = w - (w[0] * r[0] + w[1] * r[1] + w[2] * r[2]) / (length * length) * r
     return anchor + r, anchor_v + w
+
+
+@numba.njit(cache=True, inline="always")
+def _moved(rock: tuple, tau: float) -> tuple:
+    """The tip's rocking offset ``rock`` (at a step's start: offset m, velocity m/s,
+    acceleration m/s^2, x and y) ``tau`` s later, at the step's constant acceleration."""
+    ox, oy, ovx, ovy, oax, oay = rock
+    return (ox + tau * (ovx + 0.5 * tau * oax), oy + tau * (ovy + 0.5 * tau * oay), ovx + tau * oax, ovy + tau * oay,
+            oax, oay)

@@ -32,6 +32,7 @@ def integrate_single(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
     n_total = rates.shape[0]
     gx, gy, gz = gravity
     arm = parts[1][0] * parts[1][1] + parts[2][0] * parts[2][1]  # the slewing parts' moment along the boom, kg m
+    arm_z = parts[1][0] * parts[1][1] * parts[1][3] + parts[2][0] * parts[2][1] * parts[2][3]  # kg m^2
     alpha = alpha0
     omega = 0.0
     ca, sa = math.cos(alpha), math.sin(alpha)
@@ -49,24 +50,28 @@ def integrate_single(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
     vx = vy = vz = 0.0
     phi = 0.0
     phi_dot = 0.0
+    phi_ddot = 0.0
     edge = -1
     tip_index = -1
     n = 0
     for k in range(n_total):
+        rock, rock_torque = rocking(edges, edge, height, phi, phi_dot, phi_ddot, ca, sa, gz, arm, arm_z)
         (alpha, omega, px, py, pz, vx, vy, vz, tau, acc, ca, sa, qx, qy, rx, ry, rz, wx, wy,
          wz) = _advance(alpha, ca, sa, omega, px, py, pz, vx, vy, vz,
                         min(max(rates[k] + gain * (angle_ref[k] - alpha), -cap), cap), dt, radius, height, rope,
-                        load, gx, gy, gz, arm, inertia, tau_max, wind, ramp_step, k * dt, hoist)
+                        load, gx, gy, gz, arm, inertia, tau_max, wind, ramp_step, k * dt, hoist, rock, rock_torque)
         length = rope + hoist * ((k + 1) * dt)
 
         # ground reaction: gravity and d'Alembert forces of the rigid parts, rope at the tip
-        qddx = -radius * omega * omega * ca - radius * acc * sa
-        qddy = -radius * omega * omega * sa + radius * acc * ca
+        qddx = -radius * omega * omega * ca - radius * acc * sa + rock[4]
+        qddy = -radius * omega * omega * sa + radius * acc * ca + rock[5]
+        was = phi_dot
         lam = load / length * (rx * (wind * ca + gx - qddx) + ry * (wind * sa + gy - qddy) + rz * gz
                                + wx * wx + wy * wy + wz * wz - hoist * hoist)
         phi, phi_dot, edge, margin, stability, weight, copx, copy = ground_and_rock(
-            omega, acc, ca, sa, qx, qy, lam * rx / length, lam * ry / length, lam * rz / length, height, length,
+            omega, acc, ca, sa, qx, qy, lam * rx / length, lam * ry / length, lam * rz / length, height,
             load, gravity, edges, parts, static, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge, ground)
+        phi_ddot = (phi_dot - was) / dt
 
         record_row(out, n, (k + 1) * dt, alpha, omega, rx, ry, rz, phi, margin, stability, tau, weight, copx, copy)
         out[n, 13] = lam / length * (ry * ca - rx * sa)  # the rope's pull on the tip across the boom
@@ -76,6 +81,26 @@ def integrate_single(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
             if stop_on_tip:
                 break
     return n, tip_index
+
+
+@numba.njit(cache=True, inline="always")
+def rocking(edges: np.ndarray, edge: int, height: float, phi: float, phi_dot: float, phi_ddot: float, ca: float,
+            sa: float, gz: float, arm: float, arm_z: float) -> tuple[tuple, float]:
+    """The carrier's rocking about tipping line ``edge`` (-1: standing) as the slewing body and
+    the load feel it: the boom tip ``height`` m up moves out across the line by height x phi
+    (offset, velocity, acceleration, m, m/s, m/s^2, x and y), and the drive meets the torque
+    (N m) of gravity's component g phi out across the line and of the rocking's d'Alembert
+    force -m z phi'' on the slewing parts (``arm`` = sum m r, kg m, ``arm_z`` = sum m r z, kg m^2,
+    along the boom at slew angle cos/sin ``ca``, ``sa``). Standing: exact zeros."""
+    if edge < 0:
+        return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), 0.0
+    nx, ny = edges[edge, 0], edges[edge, 1]
+    out = height * phi
+    rate = height * phi_dot
+    accel = height * phi_ddot
+    across = ca * ny - sa * nx
+    torque = across * (-gz * phi * arm - phi_ddot * arm_z)
+    return (nx * out, ny * out, nx * rate, ny * rate, nx * accel, ny * accel), torque
 
 
 @numba.njit(cache=True, inline="always")
@@ -103,16 +128,17 @@ def record_row(out: np.ndarray, n: int, time: float, alpha: float, omega: float,
 
 @numba.njit(cache=True, inline="always")
 def ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, qy: float, tx: float, ty: float,
-                     tz: float, height: float, rope: float, load: float, gravity: tuple, edges: np.ndarray,
+                     tz: float, height: float, load: float, gravity: tuple, edges: np.ndarray,
                      parts: tuple, static: tuple, product_xz: float, rod: float, cos_elevation: float,
                      disc: float, dt: float, phi: float, phi_dot: float, edge: int,
                      ground: np.ndarray) -> tuple[float, float, int, float, float, float, float, float]:
     """The quasi-static ground reaction of one step (module docstring) and the rocking it
     drives: gravity and d'Alembert forces of the rigid parts, and the rope's force
-    ``(tx, ty, tz)`` (N) on the tip at ``(qx, qy, height)``, its line pivoting about the
-    load ``rope`` m below; ``edges`` rows are the tipping lines' outward normal (x, y),
-    offset (m) and the carrier's own inertia about them (kg m^2), ``parts`` the rigid
-    parts of :func:`_rigid_parts` and ``static`` the crane at rest of :func:`_static_moments`;
+    ``(tx, ty, tz)`` (N) on the tip at ``(qx, qy, height)`` (the standing carrier's; the force
+    along the rope from the tip where the rocking moved it, :func:`rocking`); ``edges`` rows
+    are the tipping lines' outward normal (x, y), offset (m) and the carrier's own inertia
+    about them (kg m^2), ``parts`` the rigid parts of :func:`_rigid_parts` and ``static`` the
+    crane at rest of :func:`_static_moments`;
     ``gravity`` (m/s^2, carrier frame) acts on every part, out of level its horizontal
     components too, at the parts' heights; ``ground`` rows the pads' springs (x, y m, k N/m),
     none on rigid ground: on springs the carrier standing on them tilts under the reaction's
@@ -147,12 +173,11 @@ def ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, q
     mx += qy * Fz - height * Fy
     my += height * Fx - qx * Fz
     fz_total += Fz
-    # the rope: rocking moves the tip out by height x phi while the load, inertial across its
-    # rope on the rocking time scale, stays: the tension's line pivots about the load and
-    # crosses the ground height x (height / rope - 1) x phi further in (restoring when the
-    # tip is higher than the rope is long)
+    # the rope: rocking moves the tip out by height x phi, the rope's vertical pull with it; the
+    # rope's lean from the load to the moved tip is in (tx, ty) already (the load integrated
+    # below the moving tip, :func:`rocking`)
     parts_lever = lever
-    lever -= Fz * height * (1.0 - height / rope)
+    lever -= Fz * height
     # reaction R = -F at the CoP (z = 0) balances the x, y moments
     weight = -fz_total
     copx = -my / fz_total
@@ -230,7 +255,7 @@ def spring_shift(ground: np.ndarray, weight: float, copx: float, copy: float,
     """The P-delta shift (m) of the ground reaction's centre of pressure of a rigid carrier
     standing on pad springs (``ground`` rows: x, y m, k N/m), ``weight`` (N) acting at
     ``(copx, copy)`` on rigid ground and ``lever`` (N m/rad) the sum of the vertical loads
-    times their heights (:func:`ground_and_rock`'s, the rope's line pivoting about the load).
+    times their heights (:func:`ground_and_rock`'s, the load's at the tip's height).
 
     The pad plane settles by ``delta_i = w + s . r_i`` (down, m; ``s`` its slope, rad) and each
     pad that pushes carries ``k_i delta_i``; tilting by ``s`` moves every load at height z by
@@ -299,7 +324,7 @@ def edge_shift(ground: np.ndarray, edges: np.ndarray, e: int, lever: float) -> f
 def _advance(alpha: float, ca: float, sa: float, omega: float, px: float, py: float, pz: float, vx: float,
              vy: float, vz: float, rate: float, dt: float, radius: float, height: float, rope: float, load: float,
              gx: float, gy: float, gz: float, arm: float, inertia: float, tau_max: float, wind: float, ramp_step: float,
-             t: float, hoist: float) -> tuple:
+             t: float, hoist: float, rock: tuple, rock_torque: float) -> tuple:
     """One step of the drive and the load (module docstring) from slew angle ``alpha``
     (cos/sin ``ca``, ``sa``) ``t`` s after the slew's start, the rope ``rope + hoist t`` m
     long at time t (its constraint ``|r|^2`` = L^2 adds L L'' + L'^2 = hoist^2 to the
@@ -320,16 +345,17 @@ def _advance(alpha: float, ca: float, sa: float, omega: float, px: float, py: fl
     their reciprocals, which do not wait for the state."""
     # rope tension at the step start: lambda = (m/l)(r.(g + f - q'') + |r'|^2 - l'^2)
     length = rope + hoist * t
-    qx, qy = radius * ca, radius * sa
-    qdx, qdy = -radius * omega * sa, radius * omega * ca
+    ox, oy, ovx, ovy, oax, oay = rock
+    qx, qy = radius * ca + ox, radius * sa + oy
+    qdx, qdy = -radius * omega * sa + ovx, radius * omega * ca + ovy
     rx, ry, rz = px - qx, py - qy, pz - height
     wx, wy, wz = vx - qdx, vy - qdy, vz
     # q'' for zero drive acceleration (centripetal only) gives the tension that sets tau_rope
-    qddx, qddy = -radius * omega * omega * ca, -radius * omega * omega * sa
+    qddx, qddy = -radius * omega * omega * ca + oax, -radius * omega * omega * sa + oay
     lam = load / length * (rx * (wind * ca + gx - qddx) + ry * (wind * sa + gy - qddy) + rz * gz
                            + wx * wx + wy * wy + wz * wz - hoist * hoist)
     fx, fy = lam * rx * (1.0 / length), lam * ry * (1.0 / length)
-    tau_rope = qx * fy - qy * fx + arm * (ca * gy - sa * gx)
+    tau_rope = qx * fy - qy * fx + arm * (ca * gy - sa * gx) + rock_torque
     target = omega + min(max(rate - omega, -ramp_step), ramp_step)  # the controls' ramp
     # the tip's own acceleration R acc e_t changes the tension by -(m/l) R acc (r.e_t), and so
     # the rope's torque by -m (R r.e_t / l)^2 acc: the load's share of the inertia the drive meets
@@ -348,17 +374,23 @@ def _advance(alpha: float, ca: float, sa: float, omega: float, px: float, py: fl
     omega_end = omega + acc * dt
     c_end, s_end = math.cos(alpha_end), math.sin(alpha_end)
     l_end = rope + hoist * (t + dt)
-    a1 = _load_accel(px, py, pz, vx, vy, vz, ca, sa, omega, acc, radius, height, length, gx, gy, gz, wind, hoist)
+    rock_mid = (ox + h * (ovx + 0.5 * h * oax), oy + h * (ovy + 0.5 * h * oay), ovx + h * oax, ovy + h * oay, oax, oay)
+    rock_end = (ox + dt * (ovx + 0.5 * dt * oax), oy + dt * (ovy + 0.5 * dt * oay), ovx + dt * oax, ovy + dt * oay,
+                oax, oay)
+    a1 = _load_accel(px, py, pz, vx, vy, vz, ca, sa, omega, acc, radius, height, length, gx, gy, gz, wind, hoist,
+                     rock)
     x2, y2, z2 = px + h * vx, py + h * vy, pz + h * vz
     u2, v2, w2 = vx + h * a1[0], vy + h * a1[1], vz + h * a1[2]
-    a2 = _load_accel(x2, y2, z2, u2, v2, w2, c_mid, s_mid, w_mid, acc, radius, height, l_mid, gx, gy, gz, wind, hoist)
+    a2 = _load_accel(x2, y2, z2, u2, v2, w2, c_mid, s_mid, w_mid, acc, radius, height, l_mid, gx, gy, gz, wind, hoist,
+                     rock_mid)
     x3, y3, z3 = px + h * u2, py + h * v2, pz + h * w2
     u3, v3, w3 = vx + h * a2[0], vy + h * a2[1], vz + h * a2[2]
-    a3 = _load_accel(x3, y3, z3, u3, v3, w3, c_mid, s_mid, w_mid, acc, radius, height, l_mid, gx, gy, gz, wind, hoist)
+    a3 = _load_accel(x3, y3, z3, u3, v3, w3, c_mid, s_mid, w_mid, acc, radius, height, l_mid, gx, gy, gz, wind, hoist,
+                     rock_mid)
     x4, y4, z4 = px + dt * u3, py + dt * v3, pz + dt * w3
     u4, v4, w4 = vx + dt * a3[0], vy + dt * a3[1], vz + dt * a3[2]
     a4 = _load_accel(x4, y4, z4, u4, v4, w4, c_end, s_end, omega_end, acc, radius, height, l_end, gx, gy, gz, wind,
-                     hoist)
+                     hoist, rock_end)
     sixth = dt / 6.0
     px += sixth * (vx + 2.0 * u2 + 2.0 * u3 + u4)
     py += sixth * (vy + 2.0 * v2 + 2.0 * v3 + v4)
@@ -367,9 +399,9 @@ def _advance(alpha: float, ca: float, sa: float, omega: float, px: float, py: fl
     vy += sixth * (a1[1] + 2.0 * a2[1] + 2.0 * a3[1] + a4[1])
     vz += sixth * (a1[2] + 2.0 * a2[2] + 2.0 * a3[2] + a4[2])
     alpha, omega, ca, sa, length = alpha_end, omega_end, c_end, s_end, l_end
-    # project back onto the rope constraint
-    qx, qy = radius * ca, radius * sa
-    qdx, qdy = -radius * omega * sa, radius * omega * ca
+    # project back onto the rope constraint, the tip where the rocking has moved it
+    qx, qy = radius * ca + rock_end[0], radius * sa + rock_end[1]
+    qdx, qdy = -radius * omega * sa + rock_end[2], radius * omega * ca + rock_end[3]
     rx, ry, rz = px - qx, py - qy, pz - height
     scale = length / math.sqrt(rx * rx + ry * ry + rz * rz)
     rx, ry, rz = rx * scale, ry * scale, rz * scale
@@ -379,6 +411,7 @@ def _advance(alpha: float, ca: float, sa: float, omega: float, px: float, py: fl
     wx, wy, wz = wx - radial * rx + stretch * rx, wy - radial * ry + stretch * ry, wz - radial * rz + stretch * rz
     px, py, pz = qx + rx, qy + ry, height + rz
     vx, vy, vz = qdx + wx, qdy + wy, wz
+    qx, qy = radius * ca, radius * sa  # the tip on the standing carrier (the ground reaction's frame)
     return alpha, omega, px, py, pz, vx, vy, vz, tau, acc, ca, sa, qx, qy, rx, ry, rz, wx, wy, wz
 
 
@@ -434,7 +467,7 @@ def step_drive_and_load(state: np.ndarray, rate: float, dt: float, radius: float
     target = min(max(rate + gain * (state[8] - alpha), -cap), cap)
     out = _advance(alpha, math.cos(alpha), math.sin(alpha), state[1], state[2], state[3], state[4], state[5],
                    state[6], state[7], target, dt, radius, height, rope, load, 0.0, 0.0, -g, 0.0, inertia, tau_max,
-                   wind, ramp_step, 0.0, 0.0)
+                   wind, ramp_step, 0.0, 0.0, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), 0.0)
     for i in range(8):
         state[i] = out[i]
     state[8] += rate * dt
@@ -443,15 +476,17 @@ def step_drive_and_load(state: np.ndarray, rate: float, dt: float, radius: float
 @numba.njit(cache=True, inline="always")
 def _load_accel(px: float, py: float, pz: float, vx: float, vy: float, vz: float, ca: float, sa: float,
                 w: float, acc: float, radius: float, height: float, length: float,
-                gx: float, gy: float, gz: float, wind: float, hoist: float) -> tuple[float, float, float]:
+                gx: float, gy: float, gz: float, wind: float, hoist: float,
+                rock: tuple) -> tuple[float, float, float]:
     """Load acceleration (m/s^2) on a rope ``length`` m long, lengthening at ``hoist`` m/s,
     from a tip at slew angle cos/sin ``ca``, ``sa``, rate ``w`` and constant slew acc,
     under gravity ``(gx, gy, gz)`` (m/s^2, carrier frame) with the wind's acceleration
     ``wind`` (m/s^2) radially outward along the boom."""
-    qx, qy = radius * ca, radius * sa
-    qdx, qdy = -radius * w * sa, radius * w * ca
-    qddx = -radius * w * w * ca - radius * acc * sa
-    qddy = -radius * w * w * sa + radius * acc * ca
+    ox, oy, ovx, ovy, oax, oay = rock
+    qx, qy = radius * ca + ox, radius * sa + oy
+    qdx, qdy = -radius * w * sa + ovx, radius * w * ca + ovy
+    qddx = -radius * w * w * ca - radius * acc * sa + oax
+    qddy = -radius * w * w * sa + radius * acc * ca + oay
     rx, ry, rz = px - qx, py - qy, pz - height
     wx, wy, wz = vx - qdx, vy - qdy, vz
     fx, fy = wind * ca + gx, wind * sa + gy  # the wind and gravity's horizontal part (out of level)
