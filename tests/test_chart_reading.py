@@ -286,10 +286,10 @@ def test_imperial_rows_never_print_a_rating_above_the_one_at_the_printed_radius(
     checked = 0
     for radius, row in zip(chart.radii_m, rows):
         text, printed = printed_radius(radius, u)
-        if row[0] != text:  # rounded up: the chart does not rate a cell of the row at the rounded-down radius
-            text, printed = printed_radius(radius, u, "up")
-            assert printed >= radius
-        assert row[0] == text and text.endswith(" ft")
+        if row[0] != text:  # as listed: the chart does not rate a cell of the row at the rounded-down radius
+            text, printed = printed_radius(radius, u, "listed")
+            assert printed == radius and text.endswith(f" ft ({radius:g} m)")
+        assert row[0] == text and " ft" in text
         for length, cell_text in zip(chart.boom_lengths_m, row[1:]):
             if not cell_text:
                 continue
@@ -298,6 +298,10 @@ def test_imperial_rows_never_print_a_rating_above_the_one_at_the_printed_radius(
             assert there is not None and shown_lb * 0.45359237 <= there * (1 + 1e-12), (length, radius, cell_text)
             checked += 1
     assert checked >= 70 and all("m)" in h for h in heads)  # the boom's metric length beside its label
+    # the first row is printed as listed with its own ratings: rounded up to 9.9 ft it took the 4 m
+    # row's by the trade's rule ("9.9 ft: 80,400 lb" for the maker's 42 t at 3 m, 92,594 lb)
+    assert rows[0][0] == "9.84 ft (3 m)" and rows[0][1].startswith("92,500 lb")
+    assert rows[1][0] == "13.12 ft (4 m)" and rows[1][1].startswith("80,400 lb")
 
 
 def test_the_imperial_charts_boom_label_is_the_boom_it_labels(cli):

@@ -313,8 +313,10 @@ def test_imperial_units(tmp_path, lab_report, cli):
     assert "deg/s" in text and "rpm" in text
     for i, page in enumerate(pages, start=1):
         assert " N m" not in page and "kN" not in page, i
-        # the chart's boom headers name the maker's listed boom beside it: "boom 3 ft (0.9144 m)"
+        # the chart's boom headers name the maker's listed boom beside it, "boom 3 ft (0.9144 m)", and
+        # so does a row whose rounded-down radius the chart does not rate: "0.66 ft (0.2 m)"
         page = re.sub(r"boom [\d.,]+ ft \([\d.]+ m\)", "boom", page)
+        page = re.sub(r"\d\.\d\d ft \([\d.]+ m\)", "row", page)
         assert not re.search(r"\bkg\b|\d m\b|\(m\)|m/s\^2|\d mm\b", page), (i, re.search(
             r".{40}(\bkg\b|\d m\b|\(m\)|m/s\^2|\d mm\b).{10}", page))
         assert not re.search(r"\d\.\d{3,} ft", page), (i, re.search(r".{30}\d\.\d{3,} ft", page))

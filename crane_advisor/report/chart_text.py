@@ -64,7 +64,8 @@ def fmt_chart_cell(cell: ChartCell, units: UnitSystem, published: bool = False) 
 
 def printed_radius(radius_m: float, units: UnitSystem, rounding: str = "down") -> tuple[str, float]:
     """A chart row's radius as printed, and that radius in m: in imperial, rounded to
-    :data:`ROW_STEP_FT` (finer where the chart's rounding is finer), down by default; in SI,
+    :data:`ROW_STEP_FT` (finer where the chart's rounding is finer), down by default, or
+    'listed': to 0.01 ft with the listed radius in m beside it (the radius itself); in SI,
     the radius itself.
 
     Parameters
@@ -74,7 +75,7 @@ def printed_radius(radius_m: float, units: UnitSystem, rounding: str = "down") -
     units : UnitSystem
         Display units.
     rounding : str
-        'down' or 'up'.
+        'down' or 'listed'.
 
     Returns
     -------
@@ -84,11 +85,13 @@ def printed_radius(radius_m: float, units: UnitSystem, rounding: str = "down") -
     Examples
     --------
     >>> imperial = UnitSystem("imperial", chart_rounding=True)
-    >>> printed_radius(10.0, imperial), printed_radius(10.0, imperial, "up")
-    (('32.8 ft', 9.99744), ('32.9 ft', 10.02792))
+    >>> printed_radius(10.0, imperial), printed_radius(10.0, imperial, "listed")
+    (('32.8 ft', 9.99744), ('32.81 ft (10 m)', 10.0))
     """
     if units.name != Units.IMPERIAL.value:
         return fmt_length(radius_m, units), radius_m
+    if rounding == "listed":
+        return f"{units.length(radius_m):.2f} ft ({radius_m:g} m)", radius_m
     step = min(units.length_step(radius_m) or ROW_STEP_FT, ROW_STEP_FT)
     text = round_to_step(units.length(radius_m), step, rounding, strip=False)
     return f"{text} ft", float(text) * FT
@@ -97,11 +100,13 @@ def printed_radius(radius_m: float, units: UnitSystem, rounding: str = "down") -
 def chart_table(crane: Crane, chart: LoadChart, units: UnitSystem) -> tuple[list[str], list[list[str]]]:
     """The chart as its tables print it: the boom headers, and per row its radius then its
     cells (:func:`fmt_chart_cell`). In imperial a row's radius is printed rounded
-    (:func:`printed_radius`: down, or up for a row whose rounded-down radius the chart does
-    not rate, such as one below its first row) and each rating is the smaller of the cell's
-    and the rating at the printed radius (:func:`~crane_advisor.statics.rating.rate`,
-    rounded down as ratings are), so that no printed rating is above the tool's own at the
-    printed radius.
+    (:func:`printed_radius`: down; a row whose rounded-down radius the chart does not rate,
+    such as its first row, is printed as listed, its radius in m beside the ft) and each
+    rating is the smaller of the cell's and the rating at the printed radius
+    (:func:`~crane_advisor.statics.rating.rate`, rounded down as ratings are), so that no
+    printed rating is above the tool's own at the printed radius. (Rounded up instead, a
+    first row took the next listed radius's ratings by the trade's rule: "9.9 ft: 80,400 lb"
+    for the LTM 1050's 42 t at 3 m.)
 
     Parameters
     ----------
@@ -125,8 +130,8 @@ def chart_table(crane: Crane, chart: LoadChart, units: UnitSystem) -> tuple[list
         there = [rate(crane, c.boom_length_m, printed).rated_kg if c.available and printed != radius else None
                  for c in cells]
         if any(c.available and t is None for c, t in zip(cells, there)) and printed != radius:
-            text, printed = printed_radius(radius, units, "up")
-            there = [rate(crane, c.boom_length_m, printed).rated_kg if c.available else None for c in cells]
+            text, printed = printed_radius(radius, units, "listed")
+            there = [None] * len(cells)
         line = [text]
         for cell, rating in zip(cells, there):
             if cell.rated_load_kg is not None and rating is not None and rating < cell.rated_load_kg:
