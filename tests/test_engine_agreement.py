@@ -66,19 +66,20 @@ LTM = Path(__file__).resolve().parents[1] / "crane_specs" / "ltm-1050-3.1.yaml"
 
 
 @pytest.mark.parametrize("rigging", [None, 2.0], ids=["one-pendulum", "hook-and-rigging"])
-@pytest.mark.parametrize("speed, tipped", [(24.5, False), (26.0, True)])
+@pytest.mark.parametrize("speed, tipped", [(24.5, False), (27.0, True)])
 def test_the_rocking_carrier_moves_the_boom_tip_under_the_load(speed, tipped, rigging):
     """The LTM 1050-3.1 at 11.4 m / 7 m with its rated 21.5 t, unshaped at about three times
-    its drive max: the carrier lifts and rocks, and the load drags the braking slew drive.
-    PyBullet and MuJoCo tip between 25.75 and 25.84 deg/s (bisected to 0.5 %). The
-    reduced-order engine tipped from 24.36 deg/s while its rocking carrier left the boom tip,
-    the load below it and the slewing parts where they stood; with the tip moving out by
-    height x tilt under the load and the drive meeting the rocking's gravity and d'Alembert
-    torques it tips from 25.21 deg/s. 24.5 deg/s lies 0.6 % above the old threshold and 2.7 %
-    below the new one (peak tilts: reduced-order 0.231, PyBullet 0.214 deg against the
-    0.25 deg of a tip-over), 26.0 deg/s above both engines' thresholds. The same with a 500 kg
-    hook block on 4 m of rope and the payload 2 m below it (the double pendulum, at 4 ms to
-    resolve its second mode): peak tilts 0.230 and 0.210 deg at 24.5 deg/s."""
+    its drive max: the carrier lifts and rocks with the load's rope leaning 10 deg out, and the
+    load drags the braking slew drive. PyBullet and MuJoCo tip from 25.84 deg/s (bisected to
+    0.5 %). The reduced-order engine tipped from 24.36 deg/s while its rocking carrier left the
+    boom tip where it stood under the load and counted the load at the tip's height inside the
+    tipping line (a plumb rope); with the tip moving out by height x tilt under the load and
+    the load at its rope's distance from the line it tips from 26.05 deg/s (+0.8 %). At 24.5
+    deg/s (0.6 % above the old threshold) the peak tilts are 0.2105 (reduced-order) and 0.2140
+    deg (PyBullet), against the 0.25 deg of a tip-over; 27.0 deg/s is above every engine's
+    threshold. The same with a 500 kg hook block on 4 m of rope and the payload 2 m below it
+    (the double pendulum, at 4 ms to resolve its second mode): 0.2103 and 0.2104 deg. The
+    tilts must agree within 3 % (measured 1.6 %; before 21 % apart at 24 deg/s)."""
     from crane_advisor import Crane, load_spec
     from crane_advisor.dynamics.case import SlewCase
     from crane_advisor.engines import simulate
@@ -91,5 +92,5 @@ def test_the_rocking_carrier_moves_the_boom_tip_under_the_load(speed, tipped, ri
     pendulum, pybullet = simulate(crane, case, "pendulum"), simulate(crane, case, "pybullet")
     assert pendulum.lift_off_time_s is not None and pybullet.lift_off_time_s is not None
     assert (pendulum.outcome.value, pybullet.outcome.value) == (("tipped",) * 2 if tipped else ("lifted",) * 2)
-    # the tilt the reduced-order engine reaches is within 10 % of PyBullet's (it was 21 % above it at 24 deg/s)
-    assert pendulum.max_carrier_tilt_deg == pytest.approx(pybullet.max_carrier_tilt_deg, rel=0.10)
+    if not tipped:  # a tipped slew stops at the tip-over tilt
+        assert pendulum.max_carrier_tilt_deg == pytest.approx(pybullet.max_carrier_tilt_deg, rel=0.03)

@@ -59,12 +59,16 @@ Physics, per step dt:
   tilt. The rocking moves the boom tip, ``height`` up, out across the line by height x phi:
   the load (one pendulum or two) is integrated below the moving tip (its offset, velocity and
   acceleration at the step's start carried through the step), so the rope's lean towards
-  the moved tip is in its force on the crane, and the drive meets gravity's component g phi
-  out across the line and the rocking's d'Alembert force -m z phi'' on the slewing parts,
-  torque (sum m r (g phi - z phi''))(cos(alpha) n_y - sin(alpha) n_x)
+  the moved tip is in its force on the crane; the load counts in I_e at lam, its rope's
+  distance from the tipping line (the tip's acceleration along the rope, lam phi'', changes
+  the tension by m lam phi'', its moment by m lam^2 phi''; the tension the ground reaction
+  uses is without that share); and the drive meets gravity's component g phi out across the
+  line and the rocking's d'Alembert force -m z phi'' on the slewing parts, torque
+  (sum m r (g phi - z phi''))(cos(alpha) n_y - sin(alpha) n_x)
   (:func:`~crane_advisor.engines.pendulum_single.rocking`). Standing, every added term is an
-  exact zero: the same numbers. (Without it the LTM 1050-3.1's tip-over at 11.4 m / 7 m came
-  5.7 % below PyBullet's and MuJoCo's, with it 2.4 %.)
+  exact zero: the same numbers. (Before, with the tip standing still and the load counted at
+  the tip's height inside the line, the LTM 1050-3.1's tip-over at 11.4 m / 7 m came 5.7 %
+  below PyBullet's and MuJoCo's; now 0.8 % above.)
 * elastic ground (:mod:`crane_advisor.statics.subgrade`: each pad a spring k = k_s A): the
   carrier, rigid, stands on the pads' springs; quasi-statically (the springs' bounce, some
   10 Hz on the AT-60 on sand, is far faster than the swing) it tilts by the slope s that

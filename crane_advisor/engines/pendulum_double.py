@@ -64,8 +64,9 @@ def integrate_double(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
         ca, sa = math.cos(alpha), math.sin(alpha)
         qx, qy = radius * ca, radius * sa
         tip = _moved(rock, dt)
-        qddx = -radius * omega * omega * ca - radius * acc * sa + tip[4]
-        qddy = -radius * omega * omega * sa + radius * acc * ca + tip[5]
+        # the rope's tension without the rocking's share, which ground_and_rock counts in the inertia
+        qddx = -radius * omega * omega * ca - radius * acc * sa
+        qddy = -radius * omega * omega * sa + radius * acc * ca
         r1x, r1y, r1z = y[0] - qx - tip[0], y[1] - qy - tip[1], y[2] - height
         mu1, _ = _tensions(y, alpha, omega, qddx, qddy, radius, height, rope, rigging, hook, payload, gravity, wind,
                            tip)

@@ -62,9 +62,10 @@ def integrate_single(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
                         load, gx, gy, gz, arm, inertia, tau_max, wind, ramp_step, k * dt, hoist, rock, rock_torque)
         length = rope + hoist * ((k + 1) * dt)
 
-        # ground reaction: gravity and d'Alembert forces of the rigid parts, rope at the tip
-        qddx = -radius * omega * omega * ca - radius * acc * sa + rock[4]
-        qddy = -radius * omega * omega * sa + radius * acc * ca + rock[5]
+        # ground reaction: gravity and d'Alembert forces of the rigid parts, rope at the tip (its
+        # tension without the rocking's share, which ground_and_rock counts in the inertia)
+        qddx = -radius * omega * omega * ca - radius * acc * sa
+        qddy = -radius * omega * omega * sa + radius * acc * ca
         was = phi_dot
         lam = load / length * (rx * (wind * ca + gx - qddx) + ry * (wind * sa + gy - qddy) + rz * gz
                                + wx * wx + wy * wy + wz * wz - hoist * hoist)
@@ -218,10 +219,20 @@ def ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, q
         # an axis at angle acos(d.t) to it) and the turntable disc's (I/2, horizontal axis)
         along = cos_elevation * (nx * sa - ny * ca)
         i_e = edges[edge, 3] + rod * (1.0 - along * along) + disc
-        # the load moves with the tip along its rope (nearly vertical): as the crane rocks the
-        # rope tension changes by m h phi'', so the load counts at the tip for the rocking
+        # the load moves with the tip along its rope: as the crane rocks, the tip's acceleration
+        # along the rope, lam phi'' with lam = t . ((q - p) x u) the distance of the rope's line
+        # from the tipping line (u along the rope, p on the line), changes the tension by
+        # m lam phi'' and its moment by m lam^2 phi'': the load counts at lam for the rocking.
+        # (Taken as the tip's height inside the line, the rope plumb, the LTM 1050-3.1 at 11.4 m /
+        # 7 m rocked 9 % further than PyBullet and MuJoCo: its rope leans 10 deg out, and the tip's
+        # horizontal rocking then pulls along it too.)
         h_tip = offset - nx * qx - ny * qy
-        i_e += load * h_tip * h_tip
+        pull = math.sqrt(tx * tx + ty * ty + tz * tz)
+        if pull > 0.0:
+            dx, dy = qx - nx * offset, qy - ny * offset
+            ux, uy, uz = tx / pull, ty / pull, tz / pull
+            lam = -ny * (dy * uz - height * uy) + nx * (height * ux - dx * uz)
+            i_e += load * lam * lam
         # out of level, gravity's component out across the line (g_n) tilts with the crane too:
         # a weight h inside the line loses m g_n h of restoring moment per rad
         g_n = gx * nx + gy * ny
