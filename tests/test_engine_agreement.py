@@ -49,7 +49,9 @@ def test_the_tall_rough_terrain_crane_rocks_and_lands_in_both_engines(radius):
     """The 31 m boom of the RT-30 on its 6 m rope at 11 deg/s (half its drive max), rated
     load: PyBullet and MuJoCo rock the carrier (0.06-0.19 deg) and land; the reduced-order
     engine tipped until its rocking carrier counted the rope's line of action pivoting about
-    the inertial load, the load at the tip and the boom's own inertia."""
+    the inertial load, the load at the tip and the boom's own inertia (the pivot now comes from
+    the load integrated below the tip the rocking moves: with the tip held still it tips at
+    7 m again, a mutant of tests/mutants.py)."""
     from crane_advisor import Crane, load_spec
     from crane_advisor.dynamics.case import SlewCase
     from crane_advisor.engines import simulate
