@@ -86,7 +86,8 @@ def _double_error(dt: float) -> np.ndarray:
     for k in range(1, int(round(3.0 / dt)) + 1):
         alpha, omega, tau, _ = pendulum_double._advance_double(
             y, alpha, omega, 10.0, dt, radius, height, rope, rigging, hook, payload, (0.0, 0.0, -9.81), 0.0, inertia,
-            tau_max, 0.0, math.inf)  # level: gravity down, no torque of the slewing parts' weight
+            tau_max, 0.0, math.inf, (0.0,) * 6, 0.0)  # level: gravity down, no torque of the slewing parts'
+        # weight; standing: no rocking
         assert tau == tau_max
         momentum = inertia * omega + hook * (y[0] * y[4] - y[1] * y[3]) + payload * (y[6] * y[10] - y[7] * y[9])
         errors.append(momentum / (tau_max * k * dt) - 1.0)

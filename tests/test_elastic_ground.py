@@ -190,7 +190,7 @@ def test_the_pendulum_engine_at_rest_is_the_closed_form(at60: Crane) -> None:
     parts = _rigid_parts(model)
     result = ground_and_rock(
         0.0, 0.0, ca, sa, pose.radius * ca, pose.radius * sa, 0.0, 0.0, -model.load * g, pose.tip_z,
-        model.rope_length, model.load, (0.0, 0.0, -g), _tipping_lines(crane), parts, _static_moments(parts, model),
+        model.load, (0.0, 0.0, -g), _tipping_lines(crane), parts, _static_moments(parts, model),
         0.0, pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2,
         model.dt, 0.0, 0.0, -1, pad_springs(crane))
     weight, cog, lever = at_rest(crane, 29.0, 14.0, 5000.0, alpha)

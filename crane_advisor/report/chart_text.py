@@ -104,9 +104,9 @@ def chart_table(crane: Crane, chart: LoadChart, units: UnitSystem) -> tuple[list
     such as its first row, is printed as listed, its radius in m beside the ft) and each
     rating is the smaller of the cell's and the rating at the printed radius
     (:func:`~crane_advisor.statics.rating.rate`, rounded down as ratings are), so that no
-    printed rating is above the tool's own at the printed radius. (Rounded up instead, a
-    first row took the next listed radius's ratings by the trade's rule: "9.9 ft: 80,400 lb"
-    for the LTM 1050's 42 t at 3 m.)
+    printed rating is above the tool's own at the printed radius. Rounded up instead, a
+    first row took the next listed radius's ratings by the trade's rule ("9.9 ft: 80,400 lb"
+    for the LTM 1050's 42 t at 3 m).
 
     Parameters
     ----------
