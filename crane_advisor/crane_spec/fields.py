@@ -22,7 +22,7 @@ from crane_advisor.core.units import GRAVITY_RANGE_M_S2, MAX_LENGTH_M, MAX_SLEW_
 __all__ = [
     "MAX_PADS", "MAX_BOOM_LENGTHS", "MAX_CHART_RADII", "MAX_CHART_CELLS", "MAX_NAME_LENGTH",
     "MAX_STRENGTH_POINTS", "MAX_CONFIGURATIONS", "MAX_DEDUCTIONS", "WHEN_SET", "working_range_problem",
-    "MAX_SLOPE_DEG", "DEFAULT_LEVEL_TOLERANCE_DEG",
+    "MAX_SLOPE_DEG", "DEFAULT_LEVEL_TOLERANCE_DEG", "quantity_validator", "physical_range",
 ]
 
 
@@ -96,6 +96,11 @@ def _within(low: float, high: float, unit: str, why: str) -> AfterValidator:
 
     return AfterValidator(check)
 
+
+#: The validators of a quantity field and of its physical range, for the other input files
+#: built like the spec (the lift file: :mod:`crane_advisor.lift.plan_file`).
+quantity_validator = _quantity
+physical_range = _within
 
 # Physical bounds per kind of field, generous: ten to a thousand times the largest mobile
 # crane (Liebherr LR 13000: about 3,000 t capacity, 2,500 t of counterweight, a 250 m boom,
