@@ -70,7 +70,7 @@ def error_field(message: str) -> str | None:
             break
         text = rest
     first, _, more = text.partition("\n")
-    if first.startswith("invalid crane spec") and more.strip():
+    if first.startswith(("invalid crane spec", "invalid lift file")) and more.strip():
         text = more.strip()
     found = _OPTION.match(text) or _FIELD.match(text)
     return None if found is None else found[1]

@@ -7,7 +7,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -16,7 +16,6 @@ from crane_advisor.cli.options import (
     JsonOpt,
     SlopeOpt,
     SlopeTowardOpt,
-    SpecArg,
     UncalibratedOpt,
     UnitsOpt,
     console,
@@ -31,10 +30,13 @@ from crane_advisor.cli.options import (
 from crane_advisor.core.formatting import Units
 from crane_advisor.dynamics.outcome import DEFAULT_RESERVE
 from crane_advisor.engines import Engine
+from crane_advisor.statics.wind import DRAG_COEFFICIENT
 
 if TYPE_CHECKING:
+    from crane_advisor.cli.lift_file import FileLift
     from crane_advisor.core.formatting import UnitSystem
     from crane_advisor.lift.outcome import Lift, SpeedLimits
+    from crane_advisor.lift.plan_check import PlanChecks
     from crane_advisor.lift.request import LiftRequest
     from crane_advisor.statics.crane import Crane
 
@@ -43,23 +45,26 @@ __all__ = ["lift", "NOT_PERMITTED_EXIT"]
 #: Exit code of a lift that is not permitted (2 is bad input).
 NOT_PERMITTED_EXIT = 3
 
+LiftArg = Annotated[Path | None, typer.Argument(
+    help="Crane spec YAML file (see crane_specs/), or a lift file (see examples/lifts/; lift --init writes one).",
+    show_default=False, metavar="SPEC|LIFT")]
 EngineOpt = Annotated[Engine, typer.Option("--engine", help="pybullet (the answer), pendulum (fast first pass) or mujoco (a check on the answer; optional extra).")]
 
 
 def lift(
-    spec_file: SpecArg,
-    boom_length: Annotated[str, typer.Option("--boom-length", help="Boom length (m, or with a unit).", metavar="L")],
-    radius: Annotated[str, typer.Option("--radius", help="Working radius, slew axis to hoist line (m, or with a unit).", metavar="R")],
-    load: Annotated[str, typer.Option("--load", help="The payload (kg, or with a unit such as '12 t', '26000 lb'); rigging and hook block are added.", metavar="M")],
-    rigging: Annotated[str, typer.Option("--rigging", help="Slings, spreader and other rigging below the hook (kg, or with a unit).", metavar="M")] = "0",
+    spec_file: LiftArg = None,
+    boom_length: Annotated[str | None, typer.Option("--boom-length", help="Boom length (m, or with a unit). Required with a crane spec.", metavar="L")] = None,
+    radius: Annotated[str | None, typer.Option("--radius", help="Working radius, slew axis to hoist line (m, or with a unit); with a lift file, the pick's and the set's. Required with a crane spec.", metavar="R")] = None,
+    load: Annotated[str | None, typer.Option("--load", help="The payload (kg, or with a unit such as '12 t', '26000 lb'); rigging and hook block are added. Required with a crane spec.", metavar="M")] = None,
+    rigging: Annotated[str | None, typer.Option("--rigging", help="Slings, spreader and other rigging below the hook (kg, or with a unit). [default: 0]", metavar="M")] = None,
     rope: Annotated[str | None, typer.Option("--rope", help="Actual rope length, boom-tip sheave to the load's centre of mass (m or unit; default: the spec's).", metavar="L")] = None,
     hoist_to: Annotated[str | None, typer.Option("--hoist-to", help="The rope at the end of a hoist during the lift (m or unit): where to re-set the shaper on the way, and the load's clearance at the end.", metavar="L")] = None,
-    start: Annotated[str, typer.Option("--from", help="Slew sector start: deg, or with a unit (0 = boom over the front).", metavar="ANGLE")] = "90",
-    end: Annotated[str, typer.Option("--to", help="Slew sector end: deg, or with a unit.", metavar="ANGLE")] = "180",
+    start: Annotated[str | None, typer.Option("--from", help="Slew sector start: deg, or with a unit (0 = boom over the front); with a lift file, the pick's slew. [default: 90]", metavar="ANGLE")] = None,
+    end: Annotated[str | None, typer.Option("--to", help="Slew sector end: deg, or with a unit; with a lift file, the set's slew. [default: 180]", metavar="ANGLE")] = None,
     wind: Annotated[str | None, typer.Option("--wind", help="The 3-second gust at boom-tip height, the chart's basis, e.g. '9 m/s', '32 km/h' (default: still air).", metavar="V")] = None,
     wind_mean: Annotated[str | None, typer.Option("--wind-mean", help="Instead: the 10-minute mean wind at 10 m (anemometer, forecast, Beaufort); turned into the gust at the tip and at the load by the makers' profile V(z) = [(z/10 m)^0.14 + 0.4] v.", metavar="V")] = None,
     sail_area: Annotated[str | None, typer.Option("--sail-area", help="The load's projected area facing the wind (m^2, or with a unit; default: the chart's 1.2 m^2/t of wind resistance area).", metavar="A")] = None,
-    drag: Annotated[float, typer.Option("--cw", help="Drag coefficient c_w of the load.", metavar="CW")] = 1.2,
+    drag: Annotated[float | None, typer.Option("--cw", help="Drag coefficient c_w of the load. [default: 1.2]", metavar="CW")] = None,
     mat: Annotated[str | None, typer.Option("--mat", help="Outrigger mat under each pad, e.g. '1.2 m x 1.2 m' or '4 ft x 6 ft'.", metavar="W x L")] = None,
     soil: Annotated[str | None, typer.Option("--soil", help="Allowable ground pressure ('200 kPa') or a soil class: soft-clay, firm-clay, stiff-clay, hard-clay, loose-sand, compact-sand, loose-gravel, medium-gravel, dense-gravel.", metavar="P|CLASS")] = None,
     reserve: Annotated[float, typer.Option("--reserve", help="Stability reserve of the advice: the dynamic margin keeps at least this fraction of the static margin.", metavar="F")] = DEFAULT_RESERVE,
@@ -74,6 +79,7 @@ def lift(
     uncalibrated: UncalibratedOpt = False,
     slope: SlopeOpt = None,
     slope_toward: SlopeTowardOpt = None,
+    init: Annotated[Path | None, typer.Option("--init", help="Write a commented lift-file template to PATH (never over a file): for the SPEC given, or the LTM 1050-3.1.", metavar="PATH")] = None,
 ) -> None:
     """Check one planned lift: the gross load against the chart, the pad loads and mat
     pressures over the slew sector, the wind limit for this load, and the highest slew
@@ -83,44 +89,56 @@ def lift(
     lengths is rated so). Exit code 0 when the lift is permitted, 3 when it is not (every
     reason is listed), 2 for bad input or an uncalibrated spec without --uncalibrated. With
     --slope beyond the spec's level tolerance the lift is rated from the slope's chart.
+
+    The first argument may be a lift file instead (YAML: job, crane spec and configuration,
+    pick and set, load, rigging, reeving, obstacles, ground, wind; `lift --init PATH` writes
+    a template): the check then covers the path from the pick to the set, the clearances to
+    every obstacle, the slings and the reeving; every option given overrides the file.
     """
+    from crane_advisor.core.errors import InputError
     from crane_advisor.core.files import check_output, output_errors, write_atomic
     from crane_advisor.core.formatting import UnitSystem
-    from crane_advisor.lift.request import LiftRequest
+    from crane_advisor.lift.plan_check import lift_checks, with_plan
     from crane_advisor.report.advisory import parse_date
-    from crane_advisor.statics.ground import parse_mat, parse_soil
 
+    if init is not None:
+        from crane_advisor.cli.lift_file import write_template
+
+        write_template(init, spec_file, config)
+        return
+    if spec_file is None:
+        raise InputError("SPEC: give a crane spec (with --boom-length, --radius and --load) or a lift file"
+                         " (lift --init PATH writes a template)")
     for path, what in ((output, "-o"), (card, "--card")):
         if path is not None:
             check_output(path, [spec_file], what)
     if output is not None and card is not None and output.resolve() == card.resolve():
-        from crane_advisor.core.errors import InputError
-
         raise InputError("--card: must be another file than -o")
-    when = parse_date(date)
-    crane = on_slope(load_crane(spec_file, config), slope, slope_toward)
-    with _named_options():
-        request = LiftRequest(
-            boom_length_m=quantity(boom_length, "m", "--boom-length"),
-            radius_m=quantity(radius, "m", "--radius"),
-            load_kg=quantity(load, "kg", "--load"),
-            rigging_kg=quantity(rigging, "kg", "--rigging"),
-            rope_m=optional_quantity(rope, "m", "--rope"),
-            start_deg=quantity(start, "deg", "--from"),
-            end_deg=quantity(end, "deg", "--to"),
-            wind_m_s=_wind(wind, "--wind"),
-            wind_mean_m_s=_wind(wind_mean, "--wind-mean"),
-            sail_area_m2=optional_quantity(sail_area, "m**2", "--sail-area"),
-            drag_coefficient=drag,
-            mat=None if mat is None else parse_mat(mat),
-            soil=None if soil is None else parse_soil(soil),
-            reserve=reserve,
-            engine=engine,
-            interpolate=interpolate,
-            uncalibrated=uncalibrated,
-            hoist_to_m=optional_quantity(hoist_to, "m", "--hoist-to"),
-        )
-    result = replace(_check(crane, request), load_given=load)
+    given = {"--boom-length": boom_length, "--radius": radius, "--load": load, "--rigging": rigging, "--rope": rope,
+             "--from": start, "--to": end, "--wind": wind, "--wind-mean": wind_mean, "--sail-area": sail_area,
+             "--cw": None if drag is None else repr(drag), "--mat": mat, "--soil": soil, "--config": config,
+             "--date": date, "--slope": slope, "--slope-toward": slope_toward}
+    settings = {"reserve": reserve, "engine": engine, "interpolate": interpolate, "hoist_to_m":
+                optional_quantity(hoist_to, "m", "--hoist-to")}
+    data = _lift_file_data(spec_file)
+    if data is None:
+        when = parse_date(date)
+        crane = on_slope(load_crane(spec_file, config), slope, slope_toward)
+        request = _spec_request(given, uncalibrated=uncalibrated, **settings)
+        load_given = load
+        from_file = None
+    else:
+        from crane_advisor.cli.lift_file import file_lift
+
+        from_file = file_lift(spec_file, data, given)
+        crane = from_file.crane
+        plan = from_file.plan
+        when = parse_date(plan.job.date if date is None else date)
+        request = _file_request(from_file, uncalibrated=uncalibrated or plan.crane.uncalibrated, **settings)
+        load_given = load if load is not None else str(data.get("load", {}).get("weight"))
+    result = replace(_check(crane, request), load_given=load_given)
+    checks = lift_checks(result) if from_file is None else from_file.checks
+    result = with_plan(result, checks)
     u = UnitSystem(units)
     if output is not None or card is not None:
         from crane_advisor.report.lift_card import render_card
@@ -132,13 +150,115 @@ def lift(
                     write_atomic(path, render(result, u, when))
                 written(path)
     if as_json:
+        from crane_advisor.report.plan_render import plan_json
         from crane_advisor.report.render import lift_json
 
-        print_json(lift_json(result))
+        print_json({**lift_json(result), **plan_json(result, checks)})
     else:
         _print_lift(result, u)
+        _print_plan(checks, u)
     if not result.permitted:
         raise typer.Exit(NOT_PERMITTED_EXIT)
+
+
+def _lift_file_data(path: Path) -> dict[str, Any] | None:
+    """The data of ``lift``'s first argument when it is a lift file, else None (a crane spec,
+    or a file that does not read: the spec's loader says why)."""
+    from crane_advisor.core.errors import SpecError
+    from crane_advisor.lift.plan_loading import is_lift_file, read_input
+
+    try:
+        data = read_input(path)
+    except SpecError:
+        return None
+    return data if is_lift_file(data) else None
+
+
+def _spec_request(given: dict[str, str | None], **settings: Any) -> "LiftRequest":
+    """The lift of a crane spec and the options (the command line of old)."""
+    from crane_advisor.core.errors import InputError
+    from crane_advisor.lift.request import LiftRequest
+    from crane_advisor.statics.ground import parse_mat, parse_soil
+
+    missing = [o for o in ("--boom-length", "--radius", "--load") if given[o] is None]
+    if missing:
+        raise InputError(f"{missing[0]}: missing: a lift on a crane spec needs --boom-length, --radius and --load"
+                         " (or give a lift file)")
+
+    def option(name: str, unit: str, default: str | None = None) -> float:
+        text = given[name] if given[name] is not None else default
+        assert text is not None
+        return quantity(text, unit, name)
+
+    mat, soil, drag = given["--mat"], given["--soil"], given["--cw"]
+    with _named_options():
+        return LiftRequest(
+            boom_length_m=option("--boom-length", "m"),
+            radius_m=option("--radius", "m"),
+            load_kg=option("--load", "kg"),
+            rigging_kg=option("--rigging", "kg", "0"),
+            rope_m=optional_quantity(given["--rope"], "m", "--rope"),
+            start_deg=option("--from", "deg", "90"),
+            end_deg=option("--to", "deg", "180"),
+            wind_m_s=_wind(given["--wind"], "--wind"),
+            wind_mean_m_s=_wind(given["--wind-mean"], "--wind-mean"),
+            sail_area_m2=optional_quantity(given["--sail-area"], "m**2", "--sail-area"),
+            drag_coefficient=DRAG_COEFFICIENT if drag is None else float(drag),
+            mat=None if mat is None else parse_mat(mat),
+            soil=None if soil is None else parse_soil(soil),
+            **settings,
+        )
+
+
+def _file_request(lift: "FileLift", **settings: Any) -> "LiftRequest":
+    """The lift of a lift file (the options laid over it): checked at the path's governing
+    radius over the sector from the pick's slew to the set's."""
+    from crane_advisor.core.errors import InputError
+    from crane_advisor.lift.request import LiftRequest
+    from crane_advisor.statics.ground import parse_mat, parse_soil
+
+    plan = lift.plan
+    assert lift.checks.path is not None
+
+    def ground(name: str, text: str | None, parse: Any) -> Any:
+        try:
+            return None if text is None else parse(text)
+        except InputError as error:
+            raise InputError(f"ground.{name}: {str(error).partition(': ')[2]}") from None
+
+    with _named_options():
+        return LiftRequest(
+            boom_length_m=plan.crane.boom_length,
+            radius_m=lift.checks.path.governing_radius_m,
+            load_kg=plan.load.weight,
+            rigging_kg=plan.rigging.weight,
+            rope_m=plan.crane.rope,
+            start_deg=plan.pick.slew,
+            end_deg=plan.set.slew,
+            wind_m_s=plan.wind.gust,
+            wind_mean_m_s=plan.wind.mean,
+            sail_area_m2=plan.load.sail_area,
+            drag_coefficient=plan.load.drag_coefficient,
+            mat=ground("mat", plan.ground.mat, parse_mat),
+            soil=ground("soil", plan.ground.soil, parse_soil),
+            **settings,
+        )
+
+
+def _print_plan(checks: "PlanChecks", u: "UnitSystem") -> None:
+    """The lift file's checks as a table (a lift on the command line: whether it is critical)."""
+    from rich.table import Table
+
+    from crane_advisor.report.plan_render import plan_rows
+
+    rows = plan_rows(checks, u)
+    if checks.path is None:
+        console().print(f"critical lift: {rows[0][1]}", markup=False, highlight=False)
+        return
+    table = Table(title="Lift file: pick to set, clearances, rigging", show_header=False)
+    for label, value in rows:
+        table.add_row(label, value)
+    console().print(table)
 
 
 #: The names a LiftRequest's messages start with, and the options that set them.

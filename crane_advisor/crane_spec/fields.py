@@ -97,10 +97,41 @@ def _within(low: float, high: float, unit: str, why: str) -> AfterValidator:
     return AfterValidator(check)
 
 
-#: The validators of a quantity field and of its physical range, for the other input files
-#: built like the spec (the lift file: :mod:`crane_advisor.lift.plan_file`).
-quantity_validator = _quantity
-physical_range = _within
+def quantity_validator(unit: str) -> BeforeValidator:
+    """The validator of a quantity field in ``unit`` (a bare number in it, or text with a
+    unit), for the other input files built like the spec (the lift file:
+    :mod:`crane_advisor.lift.plan_file`).
+
+    Parameters
+    ----------
+    unit : str
+        The field's pint unit.
+
+    Returns
+    -------
+    pydantic.BeforeValidator
+    """
+    return _quantity(unit)
+
+
+def physical_range(low: float, high: float, unit: str, why: str) -> AfterValidator:
+    """The validator of a field's physical range ``[low, high]`` (``why`` says why a value
+    outside it is no real one).
+
+    Parameters
+    ----------
+    low, high : float
+        The range, in the field's ``unit``.
+    unit : str
+        For the message.
+    why : str
+        For the message.
+
+    Returns
+    -------
+    pydantic.AfterValidator
+    """
+    return _within(low, high, unit, why)
 
 # Physical bounds per kind of field, generous: ten to a thousand times the largest mobile
 # crane (Liebherr LR 13000: about 3,000 t capacity, 2,500 t of counterweight, a 250 m boom,

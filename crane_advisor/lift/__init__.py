@@ -14,6 +14,16 @@ speeds
     The dynamic check: the reserve, lift-off and tip-over scans of one command.
 check
     :func:`~crane_advisor.lift.check.check_lift`: the whole check.
+plan_file, plan_loading, plan_template
+    The lift file (YAML): its schema, its reader, the template ``lift --init`` writes.
+path
+    Pick to set: the hook's path and its rating along the way.
+clearance
+    The boom, rope and load against every obstacle over the path; power-line approach.
+rigging
+    Sling leg tensions, the two-leg bridle, parts of line.
+plan_check
+    The lift file's checks together, and whether the lift is critical.
 
 The layer imports every layer below :mod:`crane_advisor.report` except
 :mod:`crane_advisor.trials`: core, crane_spec, shapers, statics, dynamics, engines, envelope.

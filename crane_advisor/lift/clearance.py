@@ -257,14 +257,13 @@ def check_hook_heights(crane: Crane, boom_length_m: float, path: LiftPath) -> No
     InputError
         Naming ``pick.hook_height``, ``set.hook_height`` or ``travel_height``.
     """
-    ends = (path.samples[0], path.samples[-1])
-    for sample, name in ((ends[0], "pick.hook_height"), (ends[1], "set.hook_height"),
-                         *((s, "travel_height") for s in path.samples[1:-1])):
-        tip = crane.tip_height(boom_length_m, sample.radius_m)
-        height = sample.low_m if name != "travel_height" else sample.high_m
+    ends = ((path.pick.radius_m, path.pick.hook_height_m, "pick.hook_height"),
+            (path.set.radius_m, path.set.hook_height_m, "set.hook_height"))
+    for radius, height, name in (*ends, *((s.radius_m, s.high_m, "travel_height") for s in path.samples[1:-1])):
+        tip = crane.tip_height(boom_length_m, radius)
         if height >= tip:
             raise InputError(f"{name}: the hook at {height:.2f} m would be at or above the boom tip, {tip:.2f} m"
-                             f" high at {sample.radius_m:.3g} m on the {boom_length_m:g} m boom")
+                             f" high at {radius:.3g} m on the {boom_length_m:g} m boom")
 
 
 def _parts(crane: Crane, boom_length_m: float, sample: PathSample, load: LoadShape) -> tuple[np.ndarray, ...]:

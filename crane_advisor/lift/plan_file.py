@@ -58,11 +58,11 @@ Point = tuple[Coordinate, Coordinate]
 class Job(Section):
     """Who and where: what the plan's first page says."""
 
-    name: Text
-    location: Text | None = None
+    name: Text = Field(description="the job, as the plan names it")
+    location: Text | None = Field(default=None, description="the site's address")
     date: _dt.date | None = Field(default=None, description="YYYY-MM-DD; the plan's date unless --date")
-    planner: Text | None = None
-    appointed_person: Text | None = None
+    planner: Text | None = Field(default=None, description="who wrote the plan")
+    appointed_person: Text | None = Field(default=None, description="who is in charge of the lift (BS 7121)")
     over_people: bool = Field(default=False, description="the load passes over people: a critical lift")
     tandem: bool = Field(default=False, description="a tandem lift (two cranes): a critical lift, not checked here")
 
@@ -70,25 +70,26 @@ class Job(Section):
 class CraneChoice(Section):
     """The crane spec (a path relative to the lift file) and its configuration."""
 
-    spec: Text
-    configuration: Text | None = None
-    boom_length: Length
+    spec: Text = Field(description="the crane spec's path, relative to the lift file")
+    configuration: Text | None = Field(default=None, description="one of the spec's configurations (default: the"
+                                                                 " first)")
+    boom_length: Length = Field(description="m")
     rope: Length | None = Field(default=None, description="m, the actual rope for the slews (default: the spec's)")
-    uncalibrated: bool = False
+    uncalibrated: bool = Field(default=False, description="decide on a spec whose ratings are a model's guess")
 
 
 class Position(Section):
     """Where the hook is at the pick or the set."""
 
-    radius: Length
-    slew: AngleDeg
+    radius: Length = Field(description="m, slew axis to the hoist line")
+    slew: AngleDeg = Field(description="deg, anticlockwise from forward")
     hook_height: Height = Field(description="m above ground, of the hook (the bottom of the hook block)")
 
 
 class Load(Section):
     """The load: its weight, where that figure comes from, its centre of gravity and size."""
 
-    weight: Mass
+    weight: Mass = Field(description="kg (or with a unit: '2.4 t')")
     weight_source: Text = Field(description="where the weight comes from: weighed, drawing, data plate, ...")
     dimensions: tuple[Length, Length, Length] = Field(description="m: length (along the attachment line), width,"
                                                                   " height")
@@ -96,7 +97,8 @@ class Load(Section):
         default=(0.0, 0.0), description="m: the centre of gravity from the load's middle along its length, and its"
                                         " height above the attachment points (negative: below)")
     sail_area: Area | None = Field(default=None, description="m^2 facing the wind (default: the chart's 1.2 m^2/t)")
-    drag_coefficient: Annotated[float, FINITE, _within(0.1, 3.0, "", "a drag coefficient")] = 1.2
+    drag_coefficient: Annotated[float, FINITE, _within(0.1, 3.0, "", "a drag coefficient")] = Field(
+        default=1.2, description="c_w of the load")
 
 
 class Leg(Section):
@@ -130,7 +132,7 @@ class Rigging(Section):
     equalised: bool = Field(default=False, description="the legs of a 3- or 4-leg bridle share the load equally"
                                                        " (an equalising gear or a flexible load)")
     height: Length | None = Field(default=None, description="m, hook to the top of the load (default: from the legs)")
-    legs: list[Leg] = Field(default=[], max_length=MAX_LEGS)
+    legs: list[Leg] = Field(default=[], max_length=MAX_LEGS, description="the sling legs (none: not checked)")
 
     @model_validator(mode="after")
     def _legs(self) -> "Rigging":
@@ -154,15 +156,16 @@ class Rigging(Section):
 class Reeving(Section):
     """The hoist's reeving: parts of line reeved and the single-line pull of the hoist rope."""
 
-    parts: Annotated[int, Field(ge=1, le=64, strict=True)]
+    parts: Annotated[int, Field(ge=1, le=64, strict=True)] = Field(description="parts of line reeved")
     line_pull: Force = Field(description="N (or kN): the maker's permitted single-line pull")
 
 
 class BoxObstacle(Section):
     """A building, a roof edge, a parapet: an upright box over its plan footprint."""
 
-    name: Text
-    kind: Literal["building", "roof_edge", "parapet", "structure"] = "building"
+    name: Text = Field(description="as the plan names it")
+    kind: Literal["building", "roof_edge", "parapet", "structure"] = Field(default="building",
+                                                                          description="what it is")
     footprint: tuple[Point, Point] = Field(description="m: two opposite corners (x, y) in the crane's frame")
     top: Height = Field(description="m above ground")
     bottom: Height = Field(default=0.0, description="m above ground (0: standing on it)")
@@ -180,7 +183,7 @@ class BoxObstacle(Section):
 class PowerLine(Section):
     """An overhead power line: a straight span at its lowest (sagged) height."""
 
-    name: Text
+    name: Text = Field(description="as the plan names it")
     start: Point = Field(description="m, (x, y) of one end of the span in the crane's frame")
     end: Point = Field(description="m, (x, y) of the other end")
     height: Height = Field(description="m above ground, the conductor's lowest point in the span")
@@ -199,8 +202,9 @@ class Obstacles(Section):
     """What the boom, rope, hook block and load must clear over the slew."""
 
     min_clearance: Length = Field(default=DEFAULT_MIN_CLEARANCE_M, description="m, to every box (site rule)")
-    boxes: list[BoxObstacle] = Field(default=[], max_length=MAX_OBSTACLES)
-    power_lines: list[PowerLine] = Field(default=[], max_length=MAX_OBSTACLES)
+    boxes: list[BoxObstacle] = Field(default=[], max_length=MAX_OBSTACLES, description="buildings, roof edges,"
+                                                                                        " parapets")
+    power_lines: list[PowerLine] = Field(default=[], max_length=MAX_OBSTACLES, description="overhead lines")
 
 
 class Ground(Section):
@@ -213,8 +217,8 @@ class Ground(Section):
 class Wind(Section):
     """The wind of the lift: the 3-second gust at the boom tip, or the 10-minute mean at 10 m."""
 
-    gust: WindSpeed | None = None
-    mean: WindSpeed | None = None
+    gust: WindSpeed | None = Field(default=None, description="m/s, the 3-second gust at the boom tip")
+    mean: WindSpeed | None = Field(default=None, description="m/s, the 10-minute mean at 10 m")
 
     @model_validator(mode="after")
     def _one(self) -> "Wind":
@@ -226,20 +230,20 @@ class Wind(Section):
 class LiftFile(Section):
     """The whole lift file (module docstring)."""
 
-    job: Job
-    crane: CraneChoice
-    pick: Position
-    set: Position
+    job: Job = Field(description="who and where")
+    crane: CraneChoice = Field(description="the crane spec and its configuration")
+    pick: Position = Field(description="the hook at the pick")
+    set: Position = Field(description="the hook over the landing")
     travel_height: Height | None = Field(default=None, description="m, the hook's height during the slew (default:"
                                                                    " the higher of pick and set)")
-    load: Load
-    rigging: Rigging = Rigging()
-    reeving: Reeving | None = None
-    obstacles: Obstacles = Obstacles()
-    ground: Ground = Ground()
-    wind: Wind = Wind()
-    slope_deg: Inclination | None = None
-    slope_toward_deg: AngleDeg | None = None
+    load: Load = Field(description="the load")
+    rigging: Rigging = Field(default=Rigging(), description="below the hook")
+    reeving: Reeving | None = Field(default=None, description="the hoist's parts of line (None: not checked)")
+    obstacles: Obstacles = Field(default=Obstacles(), description="what must be cleared")
+    ground: Ground = Field(default=Ground(), description="soil and mats")
+    wind: Wind = Field(default=Wind(), description="the wind of the lift (none: still air)")
+    slope_deg: Inclination | None = Field(default=None, description="deg out of level, or a grade (--slope)")
+    slope_toward_deg: AngleDeg | None = Field(default=None, description="deg, the fall line (--slope-toward)")
 
     @model_validator(mode="after")
     def _path(self) -> "LiftFile":

@@ -130,6 +130,12 @@ class Reason(StrEnum):
     WIND = "wind"
     NO_SAFE_SPEED = "no_safe_speed"
     NOT_SIMULATED = "not_simulated"
+    # the lift file's checks (:mod:`crane_advisor.lift.plan_check`)
+    SLING_ANGLE = "sling_angle"  #: a leg's ``angle_deg`` below ``limit_deg`` from horizontal
+    SLING_OVERLOAD = "sling_overload"  #: leg ``leg``'s ``tension_n`` above its ``wll_n``
+    REEVING = "reeving"  #: ``parts_needed`` for ``weight_n`` at ``line_pull_n``, more than ``parts_reeved``
+    CLEARANCE = "clearance"  #: the ``part`` within ``clearance_m`` of ``obstacle``, less than ``required_m``
+    POWER_LINE = "power_line"  #: the ``part`` within ``clearance_m`` of a power line, inside its approach distance
 
 
 class NoteKind(StrEnum):

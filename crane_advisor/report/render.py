@@ -15,6 +15,7 @@ from crane_advisor.crane_spec.provenance import RatingsSource
 from crane_advisor.lift.outcome import Lift, SpeedLimits, ground_ok
 from crane_advisor.lift.request import Finding, Note, NoteKind, Reason
 from crane_advisor.lift.speeds import ENGINE_ALLOWANCE
+from crane_advisor.report.plan_render import PLAN_REASONS, plan_finding_text
 from crane_advisor.statics.chart_reading import ChartReading, Side
 from crane_advisor.statics.crane import Crane
 from crane_advisor.statics.rating import Rating
@@ -68,6 +69,8 @@ def finding_text(finding: Finding, units: UnitSystem | None = None) -> str:
                 f" {fmt_pressure(v['pressure_pa'], u)} under the mat, the ground allows"
                 f" {fmt_pressure(v['allowable_pa'], u)}; mats of at least {fmt_area(v['needed_m2'], u)} are"
                 " needed")
+    if finding.code in PLAN_REASONS:
+        return plan_finding_text(finding, u)
     if finding.code is Reason.NO_SAFE_SPEED:
         return f"no scanned slew speed keeps the {v['reserve']:.0%} stability reserve, shaped or unshaped"
     return f"the slew cannot be simulated: {v['error']}"
