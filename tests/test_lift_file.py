@@ -45,7 +45,10 @@ def test_the_rooftop_unit_is_permitted_with_its_figures(cli):
     27.3 m boom: 23.68 % at the pick, 37.95 % at the set. Four legs at 60 deg on a rigid unit
     hang on two: (2,400 + 60) x 9.81 / (2 sin 60) = 13,932.96 N each, WLL 2 t = 19,620 N.
     Reeving: 2,960 x 9.81 = 29,037.6 N at 50 kN: 1 part, 2 reeved. The unit's bottom at the
-    set: 18.5 - 2.1 tan 60 - 1.6 = 13.263 m, 1.263 m over the 12 m roof."""
+    set: 18.5 - 2.1 tan 60 - 1.6 = 13.263 m, 1.263 m over the 12 m roof. The slews' rope: the
+    tip at 14 m, 2.8 + 27.3 sin(acos(15.2 / 27.3)) = 25.477 m up (the spec's foot pin at
+    (-1.2, 2.8) m), to the hook at the 20 m travel height, 2.1 tan 60 = 3.637 m of slings and
+    0.8 m down to the centre of gravity: 9.914 m."""
     code, data, _ = _run(cli, LIFTS / "rooftop-unit.yaml")
     assert code == 0 and data["permitted"] and not data["critical"]
     assert data["gross_load_kg"] == 2960.0
@@ -59,6 +62,8 @@ def test_the_rooftop_unit_is_permitted_with_its_figures(cli):
     building = next(c for c in data["clearances"] if c["obstacle"] == "building")
     assert building["clearance_m"] == pytest.approx(18.5 - 2.1 * math.tan(math.radians(60)) - 1.6 - 12.0, abs=1e-9)
     assert all(c["ok"] for c in data["clearances"]) and len(data["clearances"]) == 2
+    tip = 2.8 + 27.3 * math.sin(math.acos(15.2 / 27.3))
+    assert data["rope_length_m"] == pytest.approx(tip - 20.0 + 2.1 * math.tan(math.radians(60)) + 0.8, abs=1e-9)
 
 
 def test_the_steel_beam_on_a_two_leg_bridle(cli):
@@ -132,14 +137,15 @@ def test_a_bad_lift_file_is_one_message_naming_the_field(cli, tmp_path, path, va
 
 
 def test_the_options_override_the_file(cli, tmp_path):
-    """--load, --radius (pick and set), --from (the pick's slew) and --wind replace the file's
-    values; what no option names stays the file's. Hand calculation of the legs: (3,000 + 60)
+    """--load, --radius (pick and set), --from (the pick's slew), --wind and --rope (instead of
+    the rope from the file's heights) replace the file's values; what no option names stays
+    the file's. Hand calculation of the legs: (3,000 + 60)
     x 9.81 = 30,018.6 N, / (2 sin 60) = 17,331.25 N. At 12 m the unit is set over the parapet (10-10.3 m,
     13.1 m high; the unit's plan circle reaches 12 - 2.371 = 9.63 m): its bottom,
     18.5 - 2.1 tan 60 - 1.6 = 13.263 m, clears the parapet by 0.163 m, under the 1 m minimum:
     refused for that alone."""
     code, data, _ = _run(cli, _write(tmp_path, _rooftop()), "--load", "3 t", "--radius", "12", "--from", "-80",
-                         "--wind", "4 m/s")
+                         "--wind", "4 m/s", "--rope", "7")
     assert code == 3 and [r["code"] for r in data["reasons"]] == ["clearance"]
     parapet = data["reasons"][0]
     assert parapet["obstacle"] == "front parapet" and parapet["part"] == "load"
@@ -148,7 +154,7 @@ def test_the_options_override_the_file(cli, tmp_path):
     assert (data["pick"]["radius_m"], data["set"]["radius_m"]) == (12.0, 12.0)
     assert (data["pick"]["slew_deg"], data["set"]["slew_deg"]) == (-80.0, 0.0)
     assert data["sector"] == {"start_deg": -80.0, "end_deg": 0.0}
-    assert data["wind"]["speed_m_s"] == 4.0
+    assert data["wind"]["speed_m_s"] == 4.0 and data["rope_length_m"] == 7.0
     assert data["set"]["hook_height_m"] == 18.5  # the file's
     assert data["rigging"]["legs"][0]["tension_n"] == pytest.approx(17331.25, abs=0.01)
 
@@ -203,3 +209,10 @@ def test_a_lift_on_the_command_line_says_whether_it_is_critical(cli):
                             "utilisation": 12500 / 13400}
     assert data["clearances"] == [] and data["rigging"]["legs"] == [] and data["reeving"] is None
 
+
+
+def test_the_centre_of_gravity_defaults_to_the_middle_of_the_load():
+    data = _rooftop()
+    del data["load"]["cog_offset"]
+    plan = parse_lift_file(data, ROOT / "plan.yaml").plan
+    assert plan.load.cog_m == (0.0, -0.8)  # half the 1.6 m height below the top

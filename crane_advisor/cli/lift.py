@@ -232,7 +232,7 @@ def _file_request(lift: "FileLift", **settings: Any) -> "LiftRequest":
             radius_m=lift.checks.path.governing_radius_m,
             load_kg=plan.load.weight,
             rigging_kg=plan.rigging.weight,
-            rope_m=plan.crane.rope,
+            rope_m=plan.crane.rope if plan.crane.rope is not None else lift.checks.rope_m,
             start_deg=plan.pick.slew,
             end_deg=plan.set.slew,
             wind_m_s=plan.wind.gust,

@@ -35,7 +35,7 @@ from crane_advisor.lift.rigging import (
 from crane_advisor.statics.crane import Crane
 
 __all__ = ["CRITICAL_UTILISATION", "PlanChecks", "plan_path", "plan_checks", "lift_checks", "with_plan",
-           "critical_reasons", "rigging_height"]
+           "critical_reasons", "rigging_height", "slew_rope"]
 
 #: Utilisation from which a lift is critical.
 CRITICAL_UTILISATION = 0.75
@@ -60,6 +60,9 @@ class PlanChecks:
         The refusals these checks add.
     notes : list of Note
         Their warnings.
+    rope_m : float or None
+        The rope of the slews from the file's heights (:func:`slew_rope`; None: the rope is
+        given, or the lift was given on the command line).
     """
 
     path: LiftPath | None
@@ -69,6 +72,7 @@ class PlanChecks:
     critical: list[str]
     findings: list[Finding]
     notes: list[Note]
+    rope_m: float | None = None
 
 
 def plan_path(crane: Crane, plan: LiftFile) -> LiftPath:
@@ -154,7 +158,7 @@ def plan_checks(crane: Crane, plan: LiftFile, path: LiftPath) -> PlanChecks:
         assert a.attach is not None and b.attach is not None and a.length is not None and b.length is not None
         try:
             slings = two_leg_bridle(slung, (a.attach, b.attach), (a.length, b.length), (a.wll * g, b.wll * g),
-                                    plan.load.cog_offset)
+                                    plan.load.cog_m)
         except ValueError as error:
             raise InputError(f"rigging.legs: {error}") from None
     findings: list[Finding] = []
@@ -193,7 +197,39 @@ def plan_checks(crane: Crane, plan: LiftFile, path: LiftPath) -> PlanChecks:
                                 plan.job.tandem)
     if plan.job.tandem:
         notes.append(Note.text("a tandem lift: the load's share on each crane is not checked here"))
-    return PlanChecks(path, found, slings, reeving, critical, findings, notes)
+    rope = None
+    if plan.crane.rope is None:
+        rope = slew_rope(crane, plan.crane.boom_length, path, shape.rigging_m - plan.load.cog_m[1])
+        notes.append(Note.text(f"the slews on a {rope:.2f} m rope: from the boom tip at {path.governing_radius_m:g} m"
+                               f" to the load's centre of gravity, the hook at the travel height"
+                               f" {path.travel_height_m:g} m"))
+    return PlanChecks(path, found, slings, reeving, critical, findings, notes, rope)
+
+
+def slew_rope(crane: Crane, boom_length_m: float, path: LiftPath, below_hook_m: float) -> float:
+    """The rope the slews are simulated with, from the lift file's heights: boom tip (at the
+    governing radius) to the hook at the travel height, plus the hook to the load's centre of
+    gravity when the spec's rope ends at the payload (no ``hoist.rigging_length``; with one,
+    the spec's rope ends at the hook block and the rigging length is the spec's).
+
+    Parameters
+    ----------
+    crane : Crane
+        The crane.
+    boom_length_m : float
+        m.
+    path : LiftPath
+        The path.
+    below_hook_m : float
+        The load's centre of gravity below the hook, m.
+
+    Returns
+    -------
+    float
+        m.
+    """
+    to_hook = crane.tip_height(boom_length_m, path.governing_radius_m) - path.travel_height_m
+    return to_hook if crane.rigging_length is not None else to_hook + below_hook_m
 
 
 def lift_checks(lift: Lift) -> PlanChecks:

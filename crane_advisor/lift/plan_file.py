@@ -93,12 +93,20 @@ class Load(Section):
     weight_source: Text = Field(description="where the weight comes from: weighed, drawing, data plate, ...")
     dimensions: tuple[Length, Length, Length] = Field(description="m: length (along the attachment line), width,"
                                                                   " height")
-    cog_offset: tuple[Coordinate, Coordinate] = Field(
-        default=(0.0, 0.0), description="m: the centre of gravity from the load's middle along its length, and its"
-                                        " height above the attachment points (negative: below)")
+    cog_offset: tuple[Coordinate, Coordinate] | None = Field(
+        default=None, description="m: the centre of gravity from the load's middle along its length, and its"
+                                  " height above the attachment points, which are on the load's top (negative:"
+                                  " below; default: the middle of the load, (0, -height / 2))")
     sail_area: Area | None = Field(default=None, description="m^2 facing the wind (default: the chart's 1.2 m^2/t)")
     drag_coefficient: Annotated[float, FINITE, _within(0.1, 3.0, "", "a drag coefficient")] = Field(
         default=1.2, description="c_w of the load")
+
+
+    @property
+    def cog_m(self) -> tuple[float, float]:
+        """The centre of gravity (along the length from the middle, height above the
+        attachment points on the top), m: given, or the middle of the load."""
+        return self.cog_offset if self.cog_offset is not None else (0.0, -self.dimensions[2] / 2)
 
 
 class Leg(Section):

@@ -39,7 +39,8 @@ load:
   weight: 2400 kg             # --load
   weight_source: maker's submittal, 2,400 kg operating weight (confirm on the data plate)
   dimensions: [4.2 m, 2.2 m, 1.6 m]   # length (along the attachment line), width, height
-  cog_offset: [0 m, 0 m]      # the centre of gravity from the middle along the length; its height above the attachments
+  cog_offset: [0 m, -0.8 m]   # the centre of gravity from the middle along the length, its height above the
+                              # attachment points on the load's top (default: the middle of the load)
   sail_area: 7 m^2            # facing the wind (--sail-area; default the chart's 1.2 m^2/t)
 rigging:
   weight: 60 kg               # slings, shackles (counts as load; --rigging)
