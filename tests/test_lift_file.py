@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import math
+import shutil
 from pathlib import Path
 
 import pytest
@@ -123,6 +124,9 @@ _DELETE = object()
     ("crane.configuration", "nine tonnes", "crane.configuration", "nine tonnes"),
     ("crane.spec", "nowhere.yaml", "crane.spec", "is not a file"),
     ("rigging.legs", [{"wll": "5 t", "angle": 90}], "rigging.height", "vertical legs"),
+    ("rigging.legs", [{"wll": "5 t", "angle": 90}, {"wll": "5 t", "angle": 90}], "rigging.legs", "spreader"),
+    ("reeving", {"parts": 2}, "reeving.line_pull", "the spec gives no hoist.line_pull"),
+    ("reeving", {"parts": 2.5, "line_pull": "50 kN"}, "reeving.parts", "2.5"),
     ("obstacles.power_lines", [{"name": "HV", "start": [0, 30], "end": [10, 30], "height": 30,
                                 "voltage": "1200 kV"}], "obstacles.power_lines[0].approach_distance", "utility"),
 ])
@@ -200,13 +204,16 @@ def test_the_old_command_line_needs_its_three_options(cli):
 
 def test_a_lift_on_the_command_line_says_whether_it_is_critical(cli):
     """The old command line: 12,000 + 500 kg at 10 m on the 22 m boom, rated 13.4 t: 93 %,
-    critical; pick and set are the sector's ends at the one radius, no hook heights."""
+    critical; pick and set are the sector's ends at the one radius, no hook heights; the boom
+    at acos((10 + 1.2) / 22) = 59.4 deg (the foot pin 1.2 m behind the axis, 2.8 m up)."""
     code, data, _ = _run(cli, SPECS / "ltm-1050-3.1.yaml", "--boom-length", "22", "--radius", "10", "--load",
                          "12000")
     assert code == 0
     assert data["critical"] and data["critical_reasons"] == ["utilisation 93 % (75 % or more)"]
     assert data["pick"] == {"radius_m": 10.0, "slew_deg": 90.0, "hook_height_m": None, "rated_load_kg": 13400.0,
-                            "utilisation": 12500 / 13400}
+                            "utilisation": 12500 / 13400, "boom_angle_deg": pytest.approx(math.degrees(math.acos(
+                                11.2 / 22.0)), abs=1e-12), "tip_height_m": pytest.approx(
+                                2.8 + 22 * math.sin(math.acos(11.2 / 22.0)), abs=1e-12)}
     assert data["clearances"] == [] and data["rigging"]["legs"] == [] and data["reeving"] is None
 
 
@@ -216,3 +223,32 @@ def test_the_centre_of_gravity_defaults_to_the_middle_of_the_load():
     del data["load"]["cog_offset"]
     plan = parse_lift_file(data, ROOT / "plan.yaml").plan
     assert plan.load.cog_m == (0.0, -0.8)  # half the 1.6 m height below the top
+
+
+def _copied_specs(tmp_path: Path) -> Path:
+    """crane_specs/ copied (the LTM's published chart is a path relative to its spec)."""
+    shutil.copytree(SPECS, tmp_path / "specs")
+    return tmp_path / "specs" / "ltm-1050-3.1.yaml"
+
+
+def test_the_reeving_takes_the_specs_line_pull(cli, tmp_path):
+    """A spec with hoist.line_pull: a lift file's reeving without one is checked with it.
+    Hand calculation: 2,960 kg x 9.81 = 29,037.6 N at 10 kN a line: 3 parts, 2 reeved: refused."""
+    spec = _copied_specs(tmp_path)
+    spec.write_text(spec.read_text().replace("  hook_mass: 500", "  line_pull: 10 kN\n  hook_mass: 500", 1))
+    data = _rooftop()
+    data["crane"]["spec"] = "specs/ltm-1050-3.1.yaml"
+    data["reeving"] = {"parts": 2}
+    code, out, _ = _run(cli, _write(tmp_path, data))
+    assert code == 3
+    assert [r["code"] for r in out["reasons"]] == ["reeving"]
+    assert out["reeving"] == {"line_pull_n": 10000.0, "parts_needed": 3, "parts_reeved": 2, "ok": False}
+
+
+def test_the_plan_pdf_may_not_overwrite_the_spec_the_lift_file_names(cli, tmp_path):
+    spec = _copied_specs(tmp_path)
+    before = spec.read_text()
+    data = _rooftop()
+    data["crane"]["spec"] = "specs/ltm-1050-3.1.yaml"
+    code, _, err = cli("lift", _write(tmp_path, data), "-o", spec)
+    assert code == 2 and err.startswith("error: -o: ") and spec.read_text() == before

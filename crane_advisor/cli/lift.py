@@ -131,6 +131,9 @@ def lift(
         from crane_advisor.cli.lift_file import file_lift
 
         from_file = file_lift(spec_file, data, given)
+        for path, what in ((output, "-o"), (card, "--card")):
+            if path is not None:  # nor the spec the lift file names
+                check_output(path, [spec_file, from_file.spec_path], what)
         crane = from_file.crane
         plan = from_file.plan
         when = parse_date(plan.job.date if date is None else date)

@@ -54,11 +54,14 @@ class FileLift:
         The crane in its configuration, on the file's slope.
     checks : PlanChecks
         The lift file's checks.
+    spec_path : Path
+        The crane spec the file names.
     """
 
     plan: "LiftFile"
     crane: "Crane"
     checks: "PlanChecks"
+    spec_path: Path
 
 
 def _laid_over(data: dict[str, Any], given: Mapping[str, str | None]) -> dict[str, Any]:
@@ -132,7 +135,7 @@ def file_lift(path: Path, data: dict[str, Any], given: Mapping[str, str | None])
     elif plan.slope_deg is not None:
         crane = crane.with_slope(Slope(plan.slope_deg, plan.slope_toward_deg))
     path_ = plan_path(crane, plan)
-    return FileLift(plan, crane, plan_checks(crane, plan, path_))
+    return FileLift(plan, crane, plan_checks(crane, plan, path_), loaded.spec_path)
 
 
 def write_template(path: Path, spec_file: Path | None, config: str | None) -> None:

@@ -287,7 +287,8 @@ class Boom(Section):
 
 
 class Hoist(Section):
-    """The hoist: rope length, hook block and (for a double pendulum) rigging length."""
+    """The hoist: rope length, hook block, (for a double pendulum) rigging length, and the
+    permitted single-line pull."""
 
     rope_length: Length = Field(
         description="m, boom-tip sheave to payload centre of mass (with rigging_length: to the hook block)"
@@ -298,6 +299,11 @@ class Hoist(Section):
         description="m, hook block to payload centre of mass: the load swings as a double pendulum, the hook"
         " block (hook_mass, positive) at the end of the rope and the payload this far below it (None: one"
         " pendulum, the hook block part of the load)",
+    )
+    line_pull: Force | None = Field(
+        default=None, json_schema_extra=WHEN_SET,
+        description="N, the maker's permitted single-line pull of the hoist rope (a lift file's reeving is checked"
+        " with it unless the file gives its own)",
     )
 
     @model_validator(mode="after")

@@ -23,7 +23,7 @@ from crane_advisor.lift.static_checks import sector_angles
 from crane_advisor.statics.crane import Crane
 from crane_advisor.statics.rating import rate
 
-__all__ = ["RADIUS_STEP_M", "PathEnd", "PathSample", "LiftPath", "path_radii", "lift_path"]
+__all__ = ["RADIUS_STEP_M", "PathEnd", "PathSample", "LiftPath", "boom_angle_deg", "path_radii", "lift_path"]
 
 #: Largest spacing of the radii at which the path is rated, m.
 RADIUS_STEP_M = 0.05
@@ -41,6 +41,10 @@ class PathEnd:
         The rating there, kg (None: not rated).
     utilisation : float or None
         Gross load / rating there.
+    boom_angle_deg : float
+        The boom's elevation, deg: ``acos((R - r_foot) / L)``.
+    tip_height_m : float
+        The boom tip's height, m: ``z_foot + L sin(beta)``.
     """
 
     radius_m: float
@@ -48,6 +52,8 @@ class PathEnd:
     hook_height_m: float
     rated_kg: float | None
     utilisation: float | None
+    boom_angle_deg: float
+    tip_height_m: float
 
 
 @dataclass(frozen=True)
@@ -101,6 +107,32 @@ class LiftPath:
         """The largest utilisation on the path: gross / the governing rating (None: somewhere
         not rated)."""
         return None if self.governing_rated_kg is None else self.gross_kg / self.governing_rated_kg
+
+
+def boom_angle_deg(crane: Crane, boom_length_m: float, radius_m: float) -> float:
+    """The boom's elevation above horizontal at ``radius_m``, deg: ``acos((R - r_foot) / L)``
+    for a boom of any length (listed or between listed ones).
+
+    Parameters
+    ----------
+    crane : Crane
+        The crane (its boom foot).
+    boom_length_m, radius_m : float
+        m.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> from crane_advisor.crane_spec import load_spec
+    >>> crane = Crane.from_spec(load_spec("crane_specs/ltm-1050-3.1.yaml"))  # foot pin 1.2 m behind the axis
+    >>> round(boom_angle_deg(crane, 27.3, 14.0), 2)
+    56.16
+    """
+    foot_r = crane.spec.boom.foot[0]
+    return math.degrees(math.acos(min(1.0, max(-1.0, (radius_m - foot_r) / boom_length_m))))
 
 
 def path_radii(crane: Crane, start_m: float, end_m: float) -> np.ndarray:
@@ -178,7 +210,8 @@ def lift_path(crane: Crane, boom_length_m: float, pick: tuple[float, float, floa
 
     def end(where: tuple[float, float, float]) -> PathEnd:
         rated = rate(crane, boom_length_m, where[0]).rated_kg
-        return PathEnd(where[0], where[1], where[2], rated, None if rated is None else gross_kg / rated)
+        return PathEnd(where[0], where[1], where[2], rated, None if rated is None else gross_kg / rated,
+                       boom_angle_deg(crane, boom_length_m, where[0]), crane.tip_height(boom_length_m, where[0]))
 
     angles = sector_angles(pick[1], set_[1])
     fraction = (angles - pick[1]) / (set_[1] - pick[1])

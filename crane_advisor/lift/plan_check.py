@@ -177,7 +177,11 @@ def plan_checks(crane: Crane, plan: LiftFile, path: LiftPath) -> PlanChecks:
     reeving = None
     if plan.reeving is not None:
         hanging = (plan.load.weight + plan.rigging.weight + crane.hook_mass) * g
-        reeving = reeving_check(hanging, plan.reeving.line_pull, plan.reeving.parts)
+        pull = plan.reeving.line_pull if plan.reeving.line_pull is not None else crane.spec.hoist.line_pull
+        if pull is None:
+            raise InputError("reeving.line_pull: give the permitted single-line pull (the spec gives no"
+                             " hoist.line_pull)")
+        reeving = reeving_check(hanging, pull, plan.reeving.parts)
         if not reeving.ok:
             findings.append(Finding(Reason.REEVING, {"weight_n": hanging, "line_pull_n": reeving.line_pull_n,
                                                      "parts_needed": reeving.parts_needed,

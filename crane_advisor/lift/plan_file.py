@@ -136,7 +136,8 @@ class Rigging(Section):
     """Everything below the hook: its weight, the sling legs, a spreader."""
 
     weight: MassOrZero = Field(default=0.0, description="kg: slings, shackles, spreader (counts as load)")
-    spreader: bool = Field(default=False, description="a spreader beam: its legs hang at the given angles below it")
+    spreader: bool = Field(default=False, description="the legs hang from a spreader beam (its weight in weight): they"
+                                                      " may be vertical")
     equalised: bool = Field(default=False, description="the legs of a 3- or 4-leg bridle share the load equally"
                                                        " (an equalising gear or a flexible load)")
     height: Length | None = Field(default=None, description="m, hook to the top of the load (default: from the legs)")
@@ -158,6 +159,9 @@ class Rigging(Section):
         elif len({leg.angle for leg in self.legs}) > 1:
             raise ValueError("legs: legs at different angles need their geometry: give attach and length for each"
                              " (a two-leg bridle)")
+        elif len(self.legs) > 1 and self.legs[0].angle == 90 and not self.spreader:
+            raise ValueError("legs: two or more vertical legs (90 deg) cannot meet at one hook: they hang from a"
+                             " spreader beam (set spreader: true)")
         return self
 
 
@@ -165,7 +169,8 @@ class Reeving(Section):
     """The hoist's reeving: parts of line reeved and the single-line pull of the hoist rope."""
 
     parts: Annotated[int, Field(ge=1, le=64, strict=True)] = Field(description="parts of line reeved")
-    line_pull: Force = Field(description="N (or kN): the maker's permitted single-line pull")
+    line_pull: Force | None = Field(default=None, description="N (or kN): the maker's permitted single-line pull"
+                                                              " (default: the spec's hoist.line_pull)")
 
 
 class BoxObstacle(Section):

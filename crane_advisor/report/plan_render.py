@@ -10,7 +10,7 @@ from typing import Any
 from crane_advisor.core.display import fmt_force
 from crane_advisor.core.formatting import UnitSystem, fmt_length, fmt_mass
 from crane_advisor.lift.outcome import Lift
-from crane_advisor.lift.path import PathEnd
+from crane_advisor.lift.path import PathEnd, boom_angle_deg
 from crane_advisor.lift.plan_check import PlanChecks
 from crane_advisor.lift.request import Finding, Reason
 
@@ -60,7 +60,8 @@ def plan_finding_text(finding: Finding, units: UnitSystem | None = None) -> str:
 
 def _end_json(end: PathEnd) -> dict[str, Any]:
     return {"radius_m": end.radius_m, "slew_deg": end.slew_deg, "hook_height_m": end.hook_height_m,
-            "rated_load_kg": end.rated_kg, "utilisation": end.utilisation}
+            "boom_angle_deg": end.boom_angle_deg, "tip_height_m": end.tip_height_m, "rated_load_kg": end.rated_kg,
+            "utilisation": end.utilisation}
 
 
 def plan_json(lift: Lift, checks: PlanChecks) -> dict[str, Any]:
@@ -80,7 +81,9 @@ def plan_json(lift: Lift, checks: PlanChecks) -> dict[str, Any]:
     path = checks.path
     if path is None:  # one radius: the pick and the set are the sector's ends, hook heights not given
         r = lift.request
-        ends = [{"radius_m": r.radius_m, "slew_deg": slew, "hook_height_m": None, "rated_load_kg": lift.rated_kg,
+        angle = boom_angle_deg(lift.crane, r.boom_length_m, r.radius_m)
+        ends = [{"radius_m": r.radius_m, "slew_deg": slew, "hook_height_m": None, "boom_angle_deg": angle,
+                 "tip_height_m": lift.wind.tip_height_m, "rated_load_kg": lift.rated_kg,
                  "utilisation": lift.utilisation} for slew in (r.start_deg, r.end_deg)]
     else:
         ends = [_end_json(path.pick), _end_json(path.set)]
@@ -110,8 +113,8 @@ def plan_json(lift: Lift, checks: PlanChecks) -> dict[str, Any]:
 
 def _end_text(end: PathEnd, u: UnitSystem) -> str:
     used = "not rated" if end.utilisation is None else f"{100 * end.utilisation:.0f} % of {fmt_mass(end.rated_kg, u)}"
-    return (f"radius {fmt_length(end.radius_m, u)}, slew {end.slew_deg:g} deg, hook at"
-            f" {fmt_length(end.hook_height_m, u)}: {used}")
+    return (f"radius {fmt_length(end.radius_m, u)}, slew {end.slew_deg:g} deg, boom at {end.boom_angle_deg:.1f} deg,"
+            f" tip {fmt_length(round(end.tip_height_m, 2), u)} up, hook at {fmt_length(end.hook_height_m, u)}: {used}")
 
 
 def plan_rows(checks: PlanChecks, u: UnitSystem) -> list[tuple[str, str]]:
