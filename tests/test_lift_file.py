@@ -121,6 +121,8 @@ _DELETE = object()
      "rigging.legs", "cannot meet at one hook"),
     ("set.slew", -90, "set.slew", "must differ from pick.slew"),
     ("set.hook_height", 40, "set.hook_height", "would be at or above the boom tip"),
+    # 3 - 2.1 tan 60 - 1.6 = -2.24 m
+    ("pick.hook_height", 3, "pick.hook_height", "the load's bottom would be 2.24 m below ground"),
     ("crane.configuration", "nine tonnes", "crane.configuration", "nine tonnes"),
     ("crane.spec", "nowhere.yaml", "crane.spec", "is not a file"),
     ("rigging.legs", [{"wll": "5 t", "angle": 90}], "rigging.height", "vertical legs"),
@@ -252,3 +254,25 @@ def test_the_plan_pdf_may_not_overwrite_the_spec_the_lift_file_names(cli, tmp_pa
     data["crane"]["spec"] = "specs/ltm-1050-3.1.yaml"
     code, _, err = cli("lift", _write(tmp_path, data), "-o", spec)
     assert code == 2 and err.startswith("error: -o: ") and spec.read_text() == before
+
+
+def test_a_rising_column_says_where_the_pads_are_checked():
+    """The published chart's 16.7 m boom rates 26.5 t at 4 m and 27.8 t at 5 m (rising): on a
+    path from 4 m to 5 m the 4 m cell governs every radius short of 5 m (the trade's rule: the
+    smaller bracketing rating), the farthest sampled 4.95 m; a note says the path reaches 5 m."""
+    from crane_advisor import Crane, load_spec
+    from crane_advisor.lift.plan_check import plan_checks, plan_path
+
+    data = _rooftop()
+    data["crane"]["boom_length"] = 16.7
+    data["pick"].update(radius=4, hook_height=6.5)
+    data["set"].update(radius=5, hook_height=12)
+    data["travel_height"] = 12
+    data["obstacles"]["boxes"] = []
+    plan = parse_lift_file(data, ROOT / "plan.yaml").plan
+    crane = Crane.from_spec(load_spec(SPECS / "ltm-1050-3.1.yaml"), plan.crane.configuration)
+    path = plan_path(crane, plan)
+    assert (path.governing_radius_m, path.governing_rated_kg) == (4.95, 26500.0)
+    assert path.set.rated_kg == 27800.0
+    notes = [n.values["text"] for n in plan_checks(crane, plan, path).notes]
+    assert any("the path reaches 5 m" in n for n in notes)

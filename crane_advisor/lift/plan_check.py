@@ -190,6 +190,16 @@ def plan_checks(crane: Crane, plan: LiftFile, path: LiftPath) -> PlanChecks:
         notes.append(Note.text("no reeving given: the parts of line are not checked"))
     length, width, height = plan.load.dimensions
     shape = LoadShape(math.hypot(length, width) / 2, height, rigging_height(plan, slings))
+    for end, name in ((path.pick, "pick"), (path.set, "set")):
+        bottom = end.hook_height_m - shape.rigging_m - height
+        if bottom < 0:
+            raise InputError(f"{name}.hook_height: with the hook at {end.hook_height_m:g} m the load's bottom would be"
+                             f" {-bottom:.2f} m below ground ({shape.rigging_m:.2f} m of rigging, the load"
+                             f" {height:g} m high)")
+    reach = max(path.pick.radius_m, path.set.radius_m)
+    if path.governing_radius_m < reach:
+        notes.append(Note.text(f"the smallest rating on the path is at {path.governing_radius_m:g} m, where the pads"
+                               f" and slews are checked; the path reaches {reach:g} m, where the chart rates more"))
     found = clearances(crane, plan.crane.boom_length, path, shape, plan.obstacles.boxes, plan.obstacles.power_lines,
                        plan.obstacles.min_clearance)
     for c in found:
