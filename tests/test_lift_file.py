@@ -276,3 +276,27 @@ def test_a_rising_column_says_where_the_pads_are_checked():
     assert path.set.rated_kg == 27800.0
     notes = [n.values["text"] for n in plan_checks(crane, plan, path).notes]
     assert any("the path reaches 5 m" in n for n in notes)
+
+
+@pytest.mark.parametrize("angle, refused, warned", [(25.0, True, False), (45.0, False, True), (60.0, False, False)])
+def test_a_flat_leg_is_refused_and_a_low_one_warned(angle, refused, warned):
+    """Below 30 deg from horizontal a leg is refused, below 60 deg warned of. Hand calculation
+    at 25 deg on two of the four legs: (2,400 + 60) x 9.81 / (2 sin 25) = 28,551.3 N, above
+    the 2 t WLL (19,620 N): refused for the tension too."""
+    from crane_advisor import Crane, load_spec
+    from crane_advisor.lift.plan_check import plan_checks, plan_path
+    from crane_advisor.lift.request import Reason
+
+    data = _rooftop()
+    data["rigging"]["height"] = 3.0  # the clearances are not the point here
+    for leg in data["rigging"]["legs"]:
+        leg["angle"] = angle
+    plan = parse_lift_file(data, ROOT / "plan.yaml").plan
+    crane = Crane.from_spec(load_spec(SPECS / "ltm-1050-3.1.yaml"), plan.crane.configuration)
+    checks = plan_checks(crane, plan, plan_path(crane, plan))
+    codes = {f.code for f in checks.findings}
+    assert (Reason.SLING_ANGLE in codes) is refused
+    assert any("below 60 deg" in n.values.get("text", "") for n in checks.notes) is warned
+    if refused:
+        assert Reason.SLING_OVERLOAD in codes
+        assert checks.slings.legs[0].tension_n == pytest.approx(28551.3, abs=0.1)
