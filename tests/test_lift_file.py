@@ -300,3 +300,14 @@ def test_a_flat_leg_is_refused_and_a_low_one_warned(angle, refused, warned):
     if refused:
         assert Reason.SLING_OVERLOAD in codes
         assert checks.slings.legs[0].tension_n == pytest.approx(28551.3, abs=0.1)
+
+
+def test_the_plan_pdf_is_dated_by_the_lift_file(cli, tmp_path):
+    """job.date dates the plan (no --date given), and the refusal is on it."""
+    from pypdf import PdfReader
+
+    pdf = tmp_path / "plan.pdf"
+    code, _, _ = cli("lift", LIFTS / "power-line.yaml", "--engine", "pendulum", "-o", pdf)
+    assert code == 3
+    text = " ".join(page.extract_text() for page in PdfReader(pdf).pages)
+    assert "2027-03-10" in text and "within 0.03 m of power line" in " ".join(text.split())

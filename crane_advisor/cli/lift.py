@@ -120,9 +120,9 @@ def lift(
              "--date": date, "--slope": slope, "--slope-toward": slope_toward}
     settings = {"reserve": reserve, "engine": engine, "interpolate": interpolate, "hoist_to_m":
                 optional_quantity(hoist_to, "m", "--hoist-to")}
+    when = parse_date(date)  # --date (default today; a lift file's job.date below)
     data = _lift_file_data(spec_file)
     if data is None:
-        when = parse_date(date)
         crane = on_slope(load_crane(spec_file, config), slope, slope_toward)
         request = _spec_request(given, uncalibrated=uncalibrated, **settings)
         load_given = load
@@ -136,7 +136,7 @@ def lift(
                 check_output(path, [spec_file, from_file.spec_path], what)
         crane = from_file.crane
         plan = from_file.plan
-        when = parse_date(plan.job.date if date is None else date)
+        when = when if date is not None or plan.job.date is None else plan.job.date
         request = _file_request(from_file, uncalibrated=uncalibrated or plan.crane.uncalibrated, **settings)
         load_given = load if load is not None else str(data.get("load", {}).get("weight"))
     result = replace(_check(crane, request), load_given=load_given)
