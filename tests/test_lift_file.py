@@ -127,6 +127,7 @@ _DELETE = object()
     ("crane.spec", "nowhere.yaml", "crane.spec", "is not a file"),
     ("rigging.legs", [{"wll": "5 t", "angle": 90}], "rigging.height", "vertical legs"),
     ("rigging.legs", [{"wll": "5 t", "angle": 90}, {"wll": "5 t", "angle": 90}], "rigging.legs", "spreader"),
+    ("rigging.legs", [{"wll": "5 t", "angle": 60}], "rigging.legs[0].angle", "a single leg hangs vertical"),
     ("reeving", {"parts": 2}, "reeving.line_pull", "the spec gives no hoist.line_pull"),
     ("reeving", {"parts": 2.5, "line_pull": "50 kN"}, "reeving.parts", "2.5"),
     ("obstacles.power_lines", [{"name": "HV", "start": [0, 30], "end": [10, 30], "height": 30,

@@ -159,6 +159,8 @@ class Rigging(Section):
         elif len({leg.angle for leg in self.legs}) > 1:
             raise ValueError("legs: legs at different angles need their geometry: give attach and length for each"
                              " (a two-leg bridle)")
+        elif len(self.legs) == 1 and self.legs[0].angle != 90:
+            raise ValueError(f"legs[0].angle: a single leg hangs vertical (90 deg), not at {self.legs[0].angle:g} deg")
         elif len(self.legs) > 1 and self.legs[0].angle == 90 and not self.spreader:
             raise ValueError("legs: two or more vertical legs (90 deg) cannot meet at one hook: they hang from a"
                              " spreader beam (set spreader: true)")
