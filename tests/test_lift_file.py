@@ -312,3 +312,11 @@ def test_the_plan_pdf_is_dated_by_the_lift_file(cli, tmp_path):
     assert code == 3
     text = " ".join(page.extract_text() for page in PdfReader(pdf).pages)
     assert "2027-03-10" in text and "within 0.03 m of power line" in " ".join(text.split())
+
+
+def test_a_lift_file_that_does_not_read_is_said_so(cli, tmp_path):
+    """YAML aliases in a lift file: refused as in a spec, the message naming the lift file."""
+    path = tmp_path / "plan.yaml"
+    path.write_text("job: &j {name: x}\ncrane: *j\n")
+    code, _, err = cli("lift", path)
+    assert code == 2 and "YAML aliases (*j) are not allowed in a lift file" in err

@@ -165,16 +165,11 @@ def lift(
 
 
 def _lift_file_data(path: Path) -> dict[str, Any] | None:
-    """The data of ``lift``'s first argument when it is a lift file, else None (a crane spec,
-    or a file that does not read: the spec's loader says why)."""
-    from crane_advisor.core.errors import SpecError
-    from crane_advisor.lift.plan_loading import is_lift_file, read_input
+    """The data of ``lift``'s first argument when it is a lift file, else None (a crane spec)."""
+    from crane_advisor.lift.plan_loading import read_input
 
-    try:
-        data = read_input(path)
-    except SpecError:
-        return None
-    return data if is_lift_file(data) else None
+    data = read_input(path)
+    return data if isinstance(data, dict) else None
 
 
 def _spec_request(given: dict[str, str | None], **settings: Any) -> "LiftRequest":

@@ -6,6 +6,7 @@ every failure one :class:`~crane_advisor.core.errors.SpecError` naming the field
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -61,8 +62,14 @@ def is_lift_file(data: Any) -> bool:
     return isinstance(data, dict) and "carrier" not in data and ("crane" in data or "job" in data)
 
 
+#: A lift file's top-level sections that no crane spec has, as lines of the file.
+_LIFT_SECTIONS = re.compile(r"^(job|crane|pick):", re.M)
+
+
 def read_input(path: Path) -> Any:
-    """The YAML data of ``lift``'s first argument, read as every YAML input is.
+    """The YAML data of ``lift``'s first argument when it is a lift file, read as every YAML
+    input is; None for a crane spec (or a file that does not read as YAML and has no section
+    of a lift file: the spec's loader says why).
 
     Parameters
     ----------
@@ -71,18 +78,24 @@ def read_input(path: Path) -> Any:
 
     Returns
     -------
-    object
+    object or None
 
     Raises
     ------
     SpecError
-        Naming the file, the line and the reason.
+        For a lift file that does not read: naming the file, the line and the reason.
     """
     try:
         text = read_text(path, MAX_SPEC_BYTES, "lift file")
-    except InputError as error:
-        raise SpecError(str(error)) from None
-    return read_yaml(text, path, "lift file")
+    except InputError:
+        return None  # the spec's loader says why
+    try:
+        data = read_yaml(text, path, "lift file")
+    except SpecError:
+        if _LIFT_SECTIONS.search(text):
+            raise
+        return None
+    return data if is_lift_file(data) else None
 
 
 def parse_lift_file(data: Any, path: Path) -> PlanFile:
