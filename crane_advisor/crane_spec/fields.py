@@ -22,7 +22,7 @@ from crane_advisor.core.units import GRAVITY_RANGE_M_S2, MAX_LENGTH_M, MAX_SLEW_
 __all__ = [
     "MAX_PADS", "MAX_BOOM_LENGTHS", "MAX_CHART_RADII", "MAX_CHART_CELLS", "MAX_NAME_LENGTH",
     "MAX_STRENGTH_POINTS", "MAX_CONFIGURATIONS", "MAX_DEDUCTIONS", "WHEN_SET", "working_range_problem",
-    "MAX_SLOPE_DEG", "DEFAULT_LEVEL_TOLERANCE_DEG",
+    "MAX_SLOPE_DEG", "DEFAULT_LEVEL_TOLERANCE_DEG", "quantity_validator", "physical_range",
 ]
 
 
@@ -96,6 +96,42 @@ def _within(low: float, high: float, unit: str, why: str) -> AfterValidator:
 
     return AfterValidator(check)
 
+
+def quantity_validator(unit: str) -> BeforeValidator:
+    """The validator of a quantity field in ``unit`` (a bare number in it, or text with a
+    unit), for the other input files built like the spec (the lift file:
+    :mod:`crane_advisor.lift.plan_file`).
+
+    Parameters
+    ----------
+    unit : str
+        The field's pint unit.
+
+    Returns
+    -------
+    pydantic.BeforeValidator
+    """
+    return _quantity(unit)
+
+
+def physical_range(low: float, high: float, unit: str, why: str) -> AfterValidator:
+    """The validator of a field's physical range ``[low, high]`` (``why`` says why a value
+    outside it is no real one).
+
+    Parameters
+    ----------
+    low, high : float
+        The range, in the field's ``unit``.
+    unit : str
+        For the message.
+    why : str
+        For the message.
+
+    Returns
+    -------
+    pydantic.AfterValidator
+    """
+    return _within(low, high, unit, why)
 
 # Physical bounds per kind of field, generous: ten to a thousand times the largest mobile
 # crane (Liebherr LR 13000: about 3,000 t capacity, 2,500 t of counterweight, a 250 m boom,
