@@ -17,7 +17,14 @@ from dataclasses import dataclass
 from crane_advisor.core.errors import InputError
 from crane_advisor.core.units import to_unit
 
-__all__ = ["SOIL_CLASSES", "Soil", "Mat", "parse_soil", "parse_mat", "needed_mat_area"]
+__all__ = ["SOIL_CLASSES", "Soil", "Mat", "MAT_AREAL_MASS", "parse_soil", "parse_mat", "needed_mat_area"]
+
+#: The mat's own mass per unit area when none is given, kg/m^2: a 0.15 m (6 in) hardwood
+#: crane mat of azobe (ekki), the usual European mat timber, about 1,060 kg/m^3 air-dry
+#: (The Wood Database, azobe: 1,060 kg/m^3 at 12 % moisture): 0.15 m x 1,060 kg/m^3 = 159,
+#: taken as 160. Steel and composite mats of the same area are of the same order (steel
+#: box mats about 150-300 kg/m^2): give the mat's own mass when it is known.
+MAT_AREAL_MASS = 160.0
 
 #: Presumed allowable bearing pressure by soil class, Pa (module docstring).
 SOIL_CLASSES: dict[str, tuple[float, str]] = {
@@ -63,10 +70,47 @@ class Mat:
     ----------
     width_m, length_m : float
         m.
+    mass_kg : float or None
+        The mat's own mass, kg (None: :data:`MAT_AREAL_MASS` x its area, :attr:`own_mass_kg`).
     """
 
     width_m: float
     length_m: float
+    mass_kg: float | None = None
+
+    @property
+    def own_mass_kg(self) -> float:
+        """The mat's own mass, kg: as given, else :data:`MAT_AREAL_MASS` x the area.
+
+        Examples
+        --------
+        >>> Mat(1.0, 2.0).own_mass_kg, Mat(1.0, 2.0, 500.0).own_mass_kg
+        (320.0, 500.0)
+        """
+        return MAT_AREAL_MASS * self.area_m2 if self.mass_kg is None else self.mass_kg
+
+    def ground_pressure(self, reaction_n: float, gravity: float) -> float:
+        """Uniform ground pressure (Pa) under the mat carrying ``reaction_n`` N and its own
+        weight: ``p = (R + m_mat g) / (w l)``.
+
+        Parameters
+        ----------
+        reaction_n : float
+            The pad's reaction, N.
+        gravity : float
+            m/s^2.
+
+        Returns
+        -------
+        float
+            Pa.
+
+        Examples
+        --------
+        >>> Mat(1.0, 1.0, 100.0).ground_pressure(99_000.0, 10.0)
+        100000.0
+        """
+        return (reaction_n + self.own_mass_kg * gravity) / self.area_m2
 
     @property
     def area_m2(self) -> float:
@@ -74,7 +118,8 @@ class Mat:
         return self.width_m * self.length_m
 
     def pressure(self, reaction_n: float) -> float:
-        """Uniform ground pressure (Pa) under the mat carrying ``reaction_n`` N.
+        """Uniform ground pressure (Pa) under the mat carrying ``reaction_n`` N, the mat's own
+        weight left out (:meth:`ground_pressure` adds it).
 
         Parameters
         ----------
@@ -142,9 +187,9 @@ def parse_mat(text: str) -> Mat:
     Examples
     --------
     >>> parse_mat("1.2 m x 1.5 m")
-    Mat(width_m=1.2, length_m=1.5)
+    Mat(width_m=1.2, length_m=1.5, mass_kg=None)
     >>> parse_mat("2")
-    Mat(width_m=2.0, length_m=2.0)
+    Mat(width_m=2.0, length_m=2.0, mass_kg=None)
     """
     parts = re.split(r"\s*[x\u00d7*]\s*(?=[-+.\d])", text.strip(), maxsplit=1)
     sides = [to_unit(part, "m", "mat") for part in parts]
