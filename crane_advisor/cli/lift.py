@@ -188,6 +188,27 @@ def _check(crane: "Crane", request: "LiftRequest") -> "Lift":
     raise typer.Exit(130)
 
 
+def _print_pads_360(result: "Lift", u: "UnitSystem") -> None:
+    """The largest force of each pad over a full turn, with its mat's pressure."""
+    from rich.table import Table
+
+    from crane_advisor.report.pad_forces import pad_rows
+
+    around = result.pads_360
+    assert around is not None
+    slope = f", on the {around.slope_deg:g} deg slope" if around.slope_deg else ""
+    table = Table(title=f"Outrigger pads over a full turn (0-359 deg at rest{slope}): the largest force")
+    for col in ("pad", "largest force", "at slew", "under mat, mat weight in", "ground"):
+        table.add_column(col, justify="right")
+    for row in pad_rows(around, u):
+        table.add_row(*row)
+    console().print(table)
+    if around.tipping_deg:
+        console().print(f"the crane tips at rest at slew angles {around.tipping_deg[0]:g} to"
+                        f" {around.tipping_deg[-1]:g} deg ({len(around.tipping_deg)} of the turn's angles)",
+                        markup=False, highlight=False)
+
+
 def _print_lift(result: "Lift", u: "UnitSystem") -> None:
     from rich.table import Table
     from rich.text import Text
@@ -254,6 +275,8 @@ def _print_lift(result: "Lift", u: "UnitSystem") -> None:
                      fmt_angle(p.slew_angle_deg, 0), fmt_pressure(p.pressure_pa, u),
                      "-" if p.ok is None else ("ok" if p.ok else "TOO HIGH"))
     out.print(pads)
+    if result.pads_360 is not None:
+        _print_pads_360(result, u)
 
     if result.unshaped is not None and result.shaped is not None:
         dyn = Table(title=f"Slew speed ({result.drive_max_deg_s:g} deg/s drive max; {reserve_statement(r.reserve)},"

@@ -55,6 +55,7 @@ from crane_advisor.statics.ceiling import level_statement
 from crane_advisor.statics.chart_reading import bracket
 from crane_advisor.statics.crane import GROUND_CLEARANCE, Crane
 from crane_advisor.statics.ground import needed_mat_area
+from crane_advisor.statics.pads_around import pads_around
 from crane_advisor.statics.rating import rate
 
 #: A gross load this close above its rating (kg) is at the rating: the published chart's
@@ -205,7 +206,8 @@ def check_lift(crane: Crane, request: LiftRequest, progress: Callable[[int, int]
     return Lift(request=request, crane=crane, rating=rating, booms_m=booms, clearance_note=clearance,
                 hanging_kg=hanging, gross_load_kg=gross, utilisation=utilisation, pads=pads,
                 needed_mat_area_m2=needed, wind=wind, unshaped=unshaped, shaped=shaped, shaper=shaper, band=band,
-                reasons=reasons, notes=notes, slope_note=level_statement(crane), ground=ground)
+                reasons=reasons, notes=notes, slope_note=level_statement(crane), ground=ground,
+                pads_360=pads_around(crane, booms, radius, hanging, wind.force_n, request.mat, request.soil))
 
 
 def check_request(request: LiftRequest) -> None:

@@ -17,6 +17,7 @@ from crane_advisor.dynamics.swing import double_pendulum_rope_length
 from crane_advisor.lift.request import Finding, LiftRequest, Note
 from crane_advisor.shapers import Band, Shaper
 from crane_advisor.statics.crane import Crane
+from crane_advisor.statics.pads_around import PadsAround
 from crane_advisor.statics.rating import Rating
 
 __all__ = ["PadLoad", "PadGround", "WindCheck", "SpeedLimits", "Lift", "MAX_RESETS"]
@@ -252,6 +253,9 @@ class Lift:
     ground : PadGround or None
         The pad reaction the mats are checked with, static or dynamic, whichever is larger
         (:mod:`crane_advisor.lift.ground`; None: no pads).
+    pads_360 : PadsAround or None
+        Each pad's reaction at rest over a full turn, on the slope, and its mat's pressure with
+        the mat's own weight (:mod:`crane_advisor.statics.pads_around`; None: not computed).
     """
 
     request: LiftRequest
@@ -274,6 +278,7 @@ class Lift:
     slope_note: str | None = None
     load_given: str | None = None
     ground: PadGround | None = None
+    pads_360: PadsAround | None = None
 
     @property
     def load_as_given(self) -> str:

@@ -449,6 +449,7 @@ def lift_json(lift: Lift) -> dict[str, Any]:
             "governing_pressure_pa": None if lift.ground is None else lift.ground.pressure_pa,
             "governed_by": None if lift.ground is None else lift.ground.governed_by,
         },
+        "pads_360": None if lift.pads_360 is None else lift.pads_360.to_dict(),
         "wind": {
             "speed_m_s": lift.wind.speed_m_s,
             "permissible_m_s": lift.wind.permissible_m_s,
