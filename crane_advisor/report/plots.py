@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from matplotlib import rc_context
 from matplotlib.artist import Artist
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -116,7 +117,7 @@ def new_figure(width: float, height: float) -> Figure:
 
 def figure_bytes(fig: Figure, fmt: str) -> bytes:
     """The figure ``fig`` rendered as ``fmt`` ('png' at 150 dpi, or vector 'pdf' / 'svg'),
-    reproducibly (no creation date).
+    reproducibly (no creation date; fixed SVG ids).
 
     Parameters
     ----------
@@ -131,7 +132,8 @@ def figure_bytes(fig: Figure, fmt: str) -> bytes:
     """
     buffer = io.BytesIO()
     metadata = {"pdf": {"CreationDate": None, "Producer": "crane-advisor"}, "svg": {"Date": None}}.get(fmt)
-    fig.savefig(buffer, format=fmt, dpi=150, metadata=metadata)
+    with rc_context({"svg.hashsalt": "crane-advisor"}):  # an SVG's clip-path ids: fixed, not random
+        fig.savefig(buffer, format=fmt, dpi=150, metadata=metadata)
     return buffer.getvalue()
 
 
