@@ -68,6 +68,7 @@ def lift(
     as_json: JsonOpt = False,
     output: Annotated[Path | None, typer.Option("-o", "--output", help="Write the lift plan PDF (static and dynamic results, assumptions, sign-off).", metavar="PLAN.pdf")] = None,
     card: Annotated[Path | None, typer.Option("--card", help="Write the one-page cab card PDF for the operator.", metavar="CARD.pdf")] = None,
+    drawings: Annotated[Path | None, typer.Option("--drawings", help="Write the lift drawings into this folder: plan.png/.svg (footprint, mats, slew sector, exclusion zone) and elevation.png/.svg (boom, rope, load, heights), to scale.", metavar="DIR")] = None,
     date: Annotated[str | None, typer.Option("--date", help="Date printed on the PDFs, YYYY-MM-DD (default: today).", metavar="YYYY-MM-DD")] = None,
     config: ConfigOpt = None,
     interpolate: Annotated[bool, typer.Option("--interpolate", help="Also show each chart's rating interpolated between listed radii and boom lengths, labelled (only where the manufacturer permits it, e.g. through the LMI). The decision uses the trade's rule either way: the smallest bracketing listed rating.")] = False,
@@ -84,7 +85,7 @@ def lift(
     reason is listed), 2 for bad input or an uncalibrated spec without --uncalibrated. With
     --slope beyond the spec's level tolerance the lift is rated from the slope's chart.
     """
-    from crane_advisor.core.files import check_output, output_errors, write_atomic
+    from crane_advisor.core.files import check_output, check_output_dir, output_errors, write_atomic
     from crane_advisor.core.formatting import UnitSystem
     from crane_advisor.lift.request import LiftRequest
     from crane_advisor.report.advisory import parse_date
@@ -93,6 +94,8 @@ def lift(
     for path, what in ((output, "-o"), (card, "--card")):
         if path is not None:
             check_output(path, [spec_file], what)
+    if drawings is not None:
+        check_output_dir(drawings, [spec_file], "--drawings", (".png", ".svg"))
     if output is not None and card is not None and output.resolve() == card.resolve():
         from crane_advisor.core.errors import InputError
 
@@ -130,6 +133,13 @@ def lift(
             if path is not None:
                 with output_errors(path, "-o" if path is output else "--card"):
                     write_atomic(path, render(result, u, when))
+                written(path)
+    if drawings is not None:
+        from crane_advisor.report.drawings import write_drawings
+        from crane_advisor.report.lift_scene import scene_of_lift
+
+        with output_errors(drawings, "--drawings"):
+            for path in write_drawings(drawings, scene_of_lift(result), u):
                 written(path)
     if as_json:
         from crane_advisor.report.render import lift_json

@@ -20,6 +20,13 @@ pdf, layout, front_pages, advice_pages, reference_pages
     The advisory PDF (reportlab): :func:`~crane_advisor.report.pdf.render_report`.
 lift_pages, lift_card
     The lift plan, and the operator's cab card.
+pad_forces
+    The outrigger pads' forces over a full turn in t and kN (lb and kip): their table rows
+    and figure.
+lift_scene, drawing_sheet, drawing_plan, drawing_elevation, drawings
+    The lift drawings: what they show as plain data (:class:`~crane_advisor.report.lift_scene.Scene`),
+    the sheet drawn to scale, the plan view, the elevation with its clearances, and their
+    files and pages of the lift plan.
 
 The layer imports every layer below the CLI. Nothing here decides a verdict or a limit that
 the layers below did not; this package's modules import reportlab and matplotlib only where

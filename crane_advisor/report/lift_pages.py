@@ -37,6 +37,9 @@ from crane_advisor.dynamics.side_load import AdviceLimit
 from crane_advisor.lift.outcome import Lift, SpeedLimits, WindCheck
 from crane_advisor.lift.speeds import ENGINE_ALLOWANCE
 from crane_advisor.report import outcome_style
+from crane_advisor.report.drawings import drawing_pages
+from crane_advisor.report.lift_scene import Scene, scene_of_lift
+from crane_advisor.report.pad_forces import pad_rows as full_turn_rows
 from crane_advisor.report.render import (
     finding_text,
     gross_text,
@@ -313,9 +316,10 @@ def _dynamic_rows(lift: Lift, u: UnitSystem) -> list[list[str]]:
     return rows
 
 
-def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
+def render_plan(lift: Lift, units: UnitSystem, date: _dt.date, scene: Scene | None = None) -> bytes:
     """The lift plan (A4 portrait): the lift, the verdict, static and dynamic results with
-    their assumptions, pad loads and mats, wind, the shaper, and a sign-off block.
+    their assumptions, pad loads and mats, wind, the shaper, a sign-off block, and the
+    drawings (:mod:`crane_advisor.report.drawings`).
 
     Parameters
     ----------
@@ -325,6 +329,8 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
         Display units.
     date : datetime.date
         Printed on the plan.
+    scene : Scene, optional
+        What the drawings show (default: :func:`~crane_advisor.report.lift_scene.scene_of_lift`).
 
     Returns
     -------
@@ -372,6 +378,11 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
                          fmt_pressure(pad.pressure_pa, u),
                          "-" if pad.ok is None else ("ok" if pad.ok else "TOO HIGH")])
     story.append(_table(pad_rows, [30, 80, 85, 70, 70, 80, full - 415], st))
+    if lift.pads_360 is not None:
+        story.append(Paragraph("Over a full turn, 0-359 deg at rest (the pad forces figure, section 8.3); the ground"
+                               " pressure with the mat's own weight:", st["small"]))
+        story.append(_table([["pad", "largest force", "at slew angle", "under mat", "ground"],
+                             *full_turn_rows(lift.pads_360, u)], [90, 120, 80, 90, full - 380], st))
     ground = []
     if r.mat is not None:
         ground.append(f"mats {fmt_length(r.mat.width_m, u)} x {fmt_length(r.mat.length_m, u)} under each pad")
@@ -455,5 +466,6 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
     sign_table = _table(sign, [110, 150, 150, full - 410], st)
     sign_table.setStyle(TableStyle([("BOTTOMPADDING", (0, 1), (-1, -1), 18)]))
     story.append(KeepTogether([Paragraph("7. Sign-off", st["h1"]), sign_table]))
+    story += drawing_pages(lift, scene_of_lift(lift) if scene is None else scene, u, st["h1"], st["small"], "8")
     doc.build(story)
     return buffer.getvalue()

@@ -137,7 +137,8 @@ def pad_forces_figure(around: "PadsAround", units: "UnitSystem", sector_deg: tup
         peak, at = float(around.max_n[i]), float(around.max_at_deg[i])
         ax.plot([at], [peak * w_factor], "o", color=colour, markersize=5, gid=f"pad-{i + 1}-max")
         ax.annotate(f"{force_text(peak, units, around.gravity)} at {at:.0f} deg", (at, peak * w_factor),
-                    textcoords="offset points", xytext=(4, 4 + 9 * (i % 2)), fontsize=7, color=colour)
+                    textcoords="offset points", xytext=(-4 if at > 270 else 4, 4 + 9 * (i % 2)), fontsize=7,
+                    color=colour, ha="right" if at > 270 else "left")
     if sector_deg is not None:
         low, high = sorted(sector_deg)
         for shift in (-360.0, 0.0, 360.0):  # a sector crossing 0 deg shows on both ends

@@ -34,7 +34,10 @@ rating
 wind
     The wind's force on a load and the permissible wind for it (EN 13000, makers' method).
 ground
-    Outrigger mats, soil classes and the pressure under a pad.
+    Outrigger mats (their own weight too), soil classes and the pressure under a pad.
+pads_around
+    Each pad's reaction over a full turn at rest, on the slope, its largest and where, and the
+    mat's pressure with its own weight.
 
 The layer imports :mod:`crane_advisor.core` and :mod:`crane_advisor.crane_spec`.
 """
