@@ -209,13 +209,13 @@ def test_plan_pdf_has_the_drawing_pages(lift, scene):
     pdf = render_plan(lift, SI, __import__("datetime").date(2026, 12, 22), scene)
     reader = PdfReader(io.BytesIO(pdf))
     texts = [page.extract_text() for page in reader.pages]
-    headings = {"8.1 Plan view (scale 1:": 2, "8.2 Elevation at the pick (scale 1:": 1,  # the plan with its layout
-                "8.3 Outrigger pad forces": 1}
+    headings = {"A.1 Plan view (scale 1:": 2, "A.2 Elevation at the pick (scale 1:": 1,  # the plan with its layout
+                "A.3 Outrigger pad forces": 1}
     for heading, images in headings.items():
         pages = [i for i, t in enumerate(texts) if heading in t]
         assert len(pages) == 1, heading
         assert len(reader.pages[pages[0]].images) == images  # the drawings themselves
-    scale = re.search(r"8\.1 Plan view \(scale 1:(\d+)", "\n".join(texts))
+    scale = re.search(r"A\.1 Plan view \(scale 1:(\d+)", "\n".join(texts))
     assert scale is not None and int(scale.group(1)) == plan_figure(scene, SI).axes[0].drawing_scale
     assert "Over a full turn" in "\n".join(texts) and "Outrigger layout (scale 1:" in "\n".join(texts)
     assert render_plan(lift, SI, __import__("datetime").date(2026, 12, 22), scene) == pdf

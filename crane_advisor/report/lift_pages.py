@@ -34,17 +34,27 @@ from crane_advisor.core.formatting import Units, UnitSystem, fmt_length, round_t
 from crane_advisor.core.units import rpm_from_deg_s
 from crane_advisor.dynamics.outcome import Outcome
 from crane_advisor.dynamics.side_load import AdviceLimit
+from crane_advisor.lift.critical import critical_reasons
 from crane_advisor.lift.outcome import Lift, SpeedLimits, WindCheck
 from crane_advisor.lift.speeds import ENGINE_ALLOWANCE
 from crane_advisor.report import outcome_style
 from crane_advisor.report.drawings import drawing_pages
 from crane_advisor.report.lift_scene import Scene, scene_of_lift
 from crane_advisor.report.pad_forces import pad_rows as full_turn_rows
+from crane_advisor.report.plan_document import (
+    SECTIONS,
+    assumption_texts,
+    attach_inputs,
+    contingency_items,
+    inputs_page,
+    job_rows,
+    numbered_canvas,
+)
+from crane_advisor.report.plan_inputs import plan_id, plan_inputs
 from crane_advisor.report.render import (
     finding_text,
     gross_text,
     load_text,
-    note_text,
     rated_text,
 )
 
@@ -317,9 +327,11 @@ def _dynamic_rows(lift: Lift, u: UnitSystem) -> list[list[str]]:
 
 
 def render_plan(lift: Lift, units: UnitSystem, date: _dt.date, scene: Scene | None = None) -> bytes:
-    """The lift plan (A4 portrait): the lift, the verdict, static and dynamic results with
-    their assumptions, pad loads and mats, wind, the shaper, a sign-off block, and the
-    drawings (:mod:`crane_advisor.report.drawings`).
+    """The lift plan (A4 portrait) in the order of a BS 7121-1 method statement
+    (:data:`~crane_advisor.report.plan_document.SECTIONS`): job, crane and configuration, load
+    and rigging, ground, wind, the dynamic slew advice, contingency, sign-off; then the
+    drawings (:mod:`crane_advisor.report.drawings`) and the inputs, also attached as a file.
+    Every page says "page N of M" and the plan identifier, and a critical lift is marked so.
 
     Parameters
     ----------
@@ -340,14 +352,24 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date, scene: Scene | No
     st = _styles()
     u = units
     r, crane = lift.request, lift.crane
+    scene = scene_of_lift(lift) if scene is None else scene
+    inputs = plan_inputs(lift, u)
+    plan = plan_id(inputs)
+    critical = critical_reasons(lift)
     buffer = io.BytesIO()
     doc = SimpleDocTemplate(buffer, pagesize=A4, invariant=1, pageCompression=1, leftMargin=40, rightMargin=40,
-                            topMargin=40, bottomMargin=40, title=f"Lift plan: {crane.name}",
+                            topMargin=40, bottomMargin=40, title=f"Lift plan {plan}: {crane.name}",
                             author=f"crane-advisor {__version__}", creator=f"crane-advisor {__version__}")
     full = A4[0] - 80
-    story: list = [Paragraph(escape(f"Lift plan: {crane.name}"), st["title"]),
+
+    def heading(number: int) -> Paragraph:
+        return Paragraph(f"{number}. {SECTIONS[number - 1]}", st["h1"])
+
+    story: list = [Paragraph(escape(f"Lift plan {plan}: {crane.name}"), st["title"]),
                    Paragraph(escape(f"{date.isoformat()} | crane-advisor {__version__} | engine {r.engine.value}"
                                     f" | units {u.name}"), st["small"])]
+    if critical:
+        story.append(Paragraph(escape("CRITICAL LIFT: " + "; ".join(critical)), st["verdict_no"]))
     if lift.permitted:
         story.append(Paragraph("LIFT PERMITTED", st["verdict_ok"]))
     else:
@@ -356,20 +378,31 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date, scene: Scene | No
             text = finding_text(finding, u)
             story.append(Paragraph(escape(f"- {text}"), st["body"]))
 
-    story.append(Paragraph("1. The lift", st["h1"]))
+    story += [heading(1), _table(job_rows(plan, date.isoformat(), critical), [170, full - 170], st, header=False)]
+
+    story.append(heading(2))
     rows = [
-        ["crane", crane.name + (f", configuration {crane.configuration_name}" if crane.configuration_name else "")],
+        ["crane", crane.name],
+        ["configuration", crane.configuration_name or "as the spec describes it (no named configurations)"],
+        ["ratings rest on", crane.provenance.kind.banner or crane.provenance.kind.value],
         ["boom, radius", f"{fmt_length(r.boom_length_m, u)}, {fmt_length(r.radius_m, u)}"],
         ["rope (tip sheave to load centre)", fmt_length(crane.rope_length, u)],
         ["slew sector", f"{r.start_deg:g} to {r.end_deg:g} deg (0 = boom over the front)"],
+        ["standing", (lift.slope_note or "level")],
+    ]
+    story.append(_table(rows, [170, full - 170], st, header=False))
+
+    story.append(heading(3))
+    rows = [
         ["load as given", load_text(lift, u)],
         list(gross_text(lift, u)),
         ["rated load here (this rope)", rated_text(lift, u)],
         ["utilisation", "-" if lift.utilisation is None else f"{100 * lift.utilisation:.0f} % of the rated load"],
+        ["category", ("CRITICAL LIFT: " + "; ".join(critical)) if critical else "standard lift"],
     ]
     story.append(_table(rows, [170, full - 170], st, header=False))
 
-    story.append(Paragraph("2. Outrigger pads and ground", st["h1"]))
+    story.append(heading(4))
     pad_rows = [["pad", f"x, y ({u.length_unit})", "largest reaction", "at slew angle", "smallest", "under mat",
                  "ground"]]
     for i, pad in enumerate(lift.pads, 1):
@@ -379,7 +412,7 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date, scene: Scene | No
                          "-" if pad.ok is None else ("ok" if pad.ok else "TOO HIGH")])
     story.append(_table(pad_rows, [30, 80, 85, 70, 70, 80, full - 415], st))
     if lift.pads_360 is not None:
-        story.append(Paragraph("Over a full turn, 0-359 deg at rest (the pad forces figure, section 8.3); the ground"
+        story.append(Paragraph("Over a full turn, 0-359 deg at rest (the pad forces figure, A.3); the ground"
                                " pressure with the mat's own weight:", st["small"]))
         story.append(_table([["pad", "largest force", "at slew angle", "under mat", "ground"],
                              *full_turn_rows(lift.pads_360, u)], [90, 120, 80, 90, full - 380], st))
@@ -397,7 +430,7 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date, scene: Scene | No
     story.append(Paragraph(escape("; ".join(ground) or "no mats or ground given: pressures not checked"),
                            st["body"]))
 
-    story.append(Paragraph("3. Wind", st["h1"]))
+    story.append(heading(5))
     w = lift.wind
     given = ("still air (none given)" if w.speed_m_s is None
              else f"{wind_speed_text(w.speed_m_s, u)} 3-s gust at the boom tip ({fmt_length(w.tip_height_m, u)} up)"
@@ -419,9 +452,11 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date, scene: Scene | No
     ]
     story.append(_table(wind_rows, [170, full - 170], st, header=False))
 
-    if lift.unshaped is not None and lift.shaped is not None:
+    story.append(heading(6))
+    if lift.unshaped is None or lift.shaped is None:
+        story.append(Paragraph("No slew was simulated (see the verdict): no speed is advised.", st["body"]))
+    else:
         story.append(KeepTogether([
-            Paragraph("4. Slew speed", st["h1"]),
             _table(_dynamic_rows(lift, u), [170, (full - 170) / 2, (full - 170) / 2], st),
             Paragraph(escape(
                 f"Drive max {speed_text(lift.drive_max_deg_s)}. Recommended = the highest speed up to the drive max"
@@ -441,31 +476,22 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date, scene: Scene | No
         ["rope band", "-" if band is None else f"{band_text(band, u)}: residual swing"
          f" within {100 * lift.band.level:.0f} % of unshaped; re-set the shaper outside it"],
     ]
-    story.append(Paragraph("5. Shaper", st["h1"]))
+    story.append(Paragraph("The shaper", st["cellb"]))
     story.append(_table(shaper_rows, [170, full - 170], st, header=False))
 
-    heading = Paragraph("6. Assumptions and notes", st["h1"])
-    assumptions = [
-        "Static: the crane at rest with the load hanging at the radius; rigid carrier on equal-stiffness pads, a pad"
-        " that would pull is re-solved as lifted; the wind force acts at the boom tip, radially outward.",
-        "Dynamic: slews of the sector simulated (rigid crane on its pads, load on a rigid massless rope, no damping);"
-        " the stability margin is the ground reaction's distance to the nearest tipping line over its value at rest"
-        " without wind.",
-        "Ground pressures are uniform under rigid mats; soil classes are presumed values (BS 8004): a geotechnical"
-        " assessment of the site governs.",
-        "The manufacturer's load chart, the crane's LMI and the site's lift plan govern; this check does not"
-        " replace them.",
-        *([lift.slope_note[0].upper() + lift.slope_note[1:] + "."] if lift.slope_note else []),
-        *(note_text(note, u) for note in lift.notes),
-    ]
-    items = [Paragraph(escape(f"- {text}"), st["small"]) for text in assumptions]
-    story += [KeepTogether([heading, items[0]]), *items[1:]]
+    story.append(heading(7))
+    story += [Paragraph(escape(f"- {text}"), st["body"])
+              for text in contingency_items(lift, u, scene.exclusion_radius_m)]
+    notes_heading = Paragraph("Assumptions and notes", st["cellb"])
+    items = [Paragraph(escape(f"- {text}"), st["small"]) for text in assumption_texts(lift, u)]
+    story += [KeepTogether([notes_heading, items[0]]), *items[1:]]
     story.append(Spacer(1, 10))
     sign = [["role", "name", "signature", "date"]] + [[role, "", "", ""] for role in
                                                        ("Lift planner", "Lift supervisor", "Crane operator")]
     sign_table = _table(sign, [110, 150, 150, full - 410], st)
     sign_table.setStyle(TableStyle([("BOTTOMPADDING", (0, 1), (-1, -1), 18)]))
-    story.append(KeepTogether([Paragraph("7. Sign-off", st["h1"]), sign_table]))
-    story += drawing_pages(lift, scene_of_lift(lift) if scene is None else scene, u, st["h1"], st["small"], "8")
-    doc.build(story)
-    return buffer.getvalue()
+    story.append(KeepTogether([heading(8), sign_table]))
+    story += drawing_pages(lift, scene, u, st["h1"], st["small"], "A")
+    story += inputs_page(inputs, st["h1"], st["small"])
+    doc.build(story, canvasmaker=numbered_canvas(f"Lift plan {plan} | {crane.name}", bool(critical)))
+    return attach_inputs(buffer.getvalue(), inputs)
