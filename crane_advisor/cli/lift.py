@@ -140,7 +140,7 @@ def lift(
 
         with output_errors(drawings, "--drawings"):
             for path in write_drawings(drawings, scene_of_lift(result), u):
-                written(path)
+                written(drawings / path.name)  # as given, not resolved
     if as_json:
         from crane_advisor.report.render import lift_json
 

@@ -255,7 +255,8 @@ def elevation_figure(scene: "Scene", units: "UnitSystem", max_size_in: tuple[flo
     k = u.length(1.0)
     radius, tip_z = scene.pick.radius_m, scene.tip_height_m
     half = scene.load_size_m / 2
-    r_lo = -scene.tail_radius_m - 0.5
+    size = max(tip_z, radius)  # the drawing's own length scale (scale models too)
+    r_lo = -scene.tail_radius_m - 0.03 * size
     r_hi = radius + half
     z_hi = tip_z
     for obstacle in scene.obstacles:
@@ -282,12 +283,13 @@ def elevation_figure(scene: "Scene", units: "UnitSystem", max_size_in: tuple[flo
     for i, (px, py) in enumerate(scene.pads_m, 1):
         r = px * math.cos(a) + py * math.sin(a)
         w = 0.3 if scene.mat is None else max(scene.mat.width_m, scene.mat.length_m)
-        ax.add_patch(Rectangle(((r - w / 2) * k, 0.0), w * k, 0.15 * k, facecolor="#c8a26b", edgecolor="k",
+        ax.add_patch(Rectangle(((r - w / 2) * k, 0.0), w * k, 0.007 * size * k, facecolor="#c8a26b", edgecolor="k",
                                linewidth=0.5, gid=f"pad-{i}", zorder=3))
     foot_r, foot_z = scene.boom_foot_m
-    top = max(foot_z + 0.4, scene.carrier_height_m + 1.0)
+    top = max(foot_z + 0.02 * size, scene.carrier_height_m + 0.05 * size)
     ax.add_patch(Rectangle((-scene.tail_radius_m * k, scene.carrier_height_m * k),
-                           (scene.tail_radius_m + max(foot_r, 0.0) + 0.5) * k, (top - scene.carrier_height_m) * k,
+                           (scene.tail_radius_m + max(foot_r, 0.0) + 0.03 * size) * k,
+                           (top - scene.carrier_height_m) * k,
                            facecolor="#bdbdbd", edgecolor=CRANE, linewidth=0.8, gid="superstructure", zorder=3))
     ax.plot([foot_r * k, radius * k], [foot_z * k, tip_z * k], color=CRANE, linewidth=4, solid_capstyle="round",
             gid="boom", zorder=4)
@@ -306,7 +308,7 @@ def elevation_figure(scene: "Scene", units: "UnitSystem", max_size_in: tuple[flo
                            facecolor="#2166ac", alpha=0.75, edgecolor="k", linewidth=0.6, gid="load", zorder=5))
 
     gap = 0.05 * width
-    dimension(ax, (0.0, y0 * k * 0.35), (radius * k, y0 * k * 0.35), f"R {fmt_length(radius, u)}", "dim-radius")
+    dimension(ax, (0.0, y0 * k * 0.3), (radius * k, y0 * k * 0.3), f"R {fmt_length(radius, u)}", "dim-radius")
     ax.plot([0.0, 0.0], [y0 * k * 0.6, tip_z * k], color="k", linestyle="-.", linewidth=0.6, gid="slew-axis",
             zorder=1)
     dimension(ax, ((radius + half + gap) * k, 0.0), ((radius + half + gap) * k, hook * k),
@@ -354,7 +356,7 @@ def elevation_figure(scene: "Scene", units: "UnitSystem", max_size_in: tuple[flo
                 bbox={"facecolor": "white", "edgecolor": "#7b3294", "linewidth": 0.5, "pad": 2})
     span = (x1 - x0) * k
     bar = nice_length(span)
-    scale_bar(ax, x1 * k - 0.04 * span - bar, y0 * k * 0.6, bar, u.length_unit, scale)
+    scale_bar(ax, x0 * k + 0.04 * span, y0 * k * 0.7, bar, u.length_unit, scale)
     ax.set_xlabel(f"distance from the slew axis along the boom at the pick ({u.length_unit})", fontsize=7)
     ax.set_ylabel(f"height above the crane's ground ({u.length_unit})", fontsize=7)
     ax.set_title(f"Elevation at the pick, slew {scene.pick.slew_deg:g} deg\n"

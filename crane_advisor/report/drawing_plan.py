@@ -39,7 +39,7 @@ __all__ = ["plan_figure", "layout_figure", "approach_zone", "plan_extent"]
 CRANE, EXCLUSION, OBSTACLE, APPROACH, SECTOR = "#4d4d4d", "#f4a261", "#8d99ae", "#e9c46a", "#dbe7f1"
 
 #: Room under a plan's axes for its legend, inches.
-LEGEND_IN = 0.5
+LEGEND_IN = 0.75
 
 
 def approach_zone(start: tuple[float, float], end: tuple[float, float], distance: float, n: int = 25) -> np.ndarray:
@@ -259,7 +259,8 @@ def _finish(fig: Figure, ax: Axes, scene: "Scene", u: "UnitSystem", box: tuple[f
             scale: int, title: str) -> None:
     """Legend under the axes, scale bar, front (and north) arrow, axis labels and title."""
     x0, x1, y0, y1 = box
-    fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=2, fontsize=6, frameon=False)
+    wide = fig.get_size_inches()[0] > 5.5
+    fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=2 if wide else 1, fontsize=6, frameon=False)
     span = x1 - x0
     scale_bar(ax, x0 + 0.04 * span, y0 + 0.06 * (y1 - y0), nice_length(span), u.length_unit, scale)
     arrow = 0.06 * span

@@ -11,7 +11,7 @@ one, and say so:
   wide (the EU road-width limit for a mobile crane, Directive 96/53/EC as amended: 2.55 m),
   or 40 % of the outrigger spread across where that is narrower (scale models).
 * **Tail swing.** The counterweight's rear face taken :data:`TAIL_BEYOND_COM` beyond its
-  centre of mass (a slab 0.3 |r| deep): on the LTM 1050-3.1 this gives 3.50 m against the
+  centre of mass (a slab ``0.3 |r|`` deep): on the LTM 1050-3.1 this gives 3.50 m against the
   3.53 m of the maker's superstructure outline the spec cites.
 * **Exclusion zone.** The tail-swing circle plus :data:`EXCLUSION_MARGIN_M`, the 600 mm
   BS 7121-1 asks to be kept clear between a crane's slewing parts and anything fixed, so
@@ -280,10 +280,10 @@ def scene_of_lift(lift: "Lift", obstacles: tuple[Box | Line, ...] = ()) -> Scene
         spec.counterweight.center_of_mass[0]
     tail = tail_radius(counterweight, spec.superstructure.center_of_mass[0], pads)
     config = f", {crane.configuration_name}" if crane.configuration_name else ""
-    notes = (f"carrier outline derived from the pads ({CARRIER_WIDTH_M:g} m road width or 40 % of the spread);"
-             f" tail swing {tail:.2f} m derived from the counterweight's centre of mass (x {1 + TAIL_BEYOND_COM:g});"
-             f" exclusion zone = tail swing + {EXCLUSION_MARGIN_M:g} m (BS 7121-1); load drawn as a"
-             f" {side:.2f} m square of its projected area",)
+    notes = (f"carrier outline derived from the pads (the EU road width, {CARRIER_WIDTH_M:g} m, or 40 % of the spread"
+             f" across); tail swing derived from the counterweight's centre of mass ({100 * TAIL_BEYOND_COM:g} % beyond"
+             f" it); exclusion zone = tail swing + {1000 * EXCLUSION_MARGIN_M:g} mm (BS 7121-1); the load drawn as a"
+             " square of its projected area",)
     return Scene(
         title=f"{crane.name}{config}", pads_m=pads, carrier_outline_m=carrier_outline(pads),
         boom_foot_m=(float(spec.boom.foot[0]), float(spec.boom.foot[1])), boom_length_m=request.boom_length_m,
