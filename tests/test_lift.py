@@ -338,12 +338,14 @@ def test_a_refused_lift_card_says_so(lab: Crane):
 def test_lift_plan_has_results_and_sign_off(lab_lift):
     pdf = render_plan(lab_lift, UnitSystem("imperial"), __import__("datetime").date(2026, 12, 13))
     text = "".join(page.extract_text() for page in PdfReader(io.BytesIO(pdf)).pages)
-    for needle in ("LIFT PERMITTED", "Outrigger pads", "Wind", "Slew speed", "Sign-off", "Lift planner",
+    for needle in ("LIFT PERMITTED", "4. Ground", "5. Wind", "6. Dynamic slew advice", "8. Sign-off", "Lift planner",
                    "Lift supervisor", "Crane operator", "lbf/ft^2"):
         assert needle in text
     given = re.search(r"load as given\s*0\.45 kg = 0\.450 kg = 0\.992 lb", text)  # as given, understood in kg
     assert given, text
-    assert " kg" not in text.replace(given[0], "") and " kPa" not in text
+    # the inputs appendix is the regenerating command's, in SI with the units named (as --json)
+    shown = text[:text.index("B. The inputs of this plan")]
+    assert " kg" not in shown.replace(given[0], "") and " kPa" not in shown
 
 
 @pytest.mark.skipif(shutil.which("pdftoppm") is None, reason="pdftoppm (poppler-utils) is not installed")

@@ -168,13 +168,21 @@ def test_mat_pressure_includes_the_mats_own_weight(ltm: Crane):
 
 def test_a_crane_that_tips_somewhere_in_the_turn_says_where(at60: Crane):
     """Beyond its rating over the side the crane tips at rest at some angles: those forces are
-    NaN, listed in ``tipping_deg``, and None in the JSON."""
+    NaN, listed in ``tipping_deg``, and None in the JSON; a load that tips it at every angle
+    leaves no largest force (None, "tips at rest"), and nothing breaks."""
     around = pads_around(at60, (11.0,), 9.0, 60_000.0)
     assert around.tipping_deg and len(around.tipping_deg) < 360
     data = around.to_dict()
     assert data["tipping_at_deg"] == around.tipping_deg
     assert data["pads"][0]["forces_n"][int(around.tipping_deg[0])] is None
     json.dumps(data, allow_nan=False)
+    everywhere = pads_around(at60, (11.0,), 9.0, 500_000.0, mat=Mat(1.5, 1.5), soil=Soil(150e3))
+    assert len(everywhere.tipping_deg) == 360
+    data = everywhere.to_dict()
+    assert {p["max_force_n"] for p in data["pads"]} == {None} and everywhere.ok == [False] * 4
+    json.dumps(data, allow_nan=False)
+    assert [r[1] for r in pad_rows(everywhere, UnitSystem("si"))] == ["tips at rest"] * 4
+    assert pad_forces_figure(everywhere, UnitSystem("si")).axes[0].get_lines()  # drawn, empty curves
 
 
 @pytest.fixture(scope="module")

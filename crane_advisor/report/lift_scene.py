@@ -280,10 +280,10 @@ def scene_of_lift(lift: "Lift", obstacles: tuple[Box | Line, ...] = ()) -> Scene
         spec.counterweight.center_of_mass[0]
     tail = tail_radius(counterweight, spec.superstructure.center_of_mass[0], pads)
     config = f", {crane.configuration_name}" if crane.configuration_name else ""
-    notes = (f"carrier outline derived from the pads (the EU road width, {CARRIER_WIDTH_M:g} m, or 40 % of the spread"
-             f" across); tail swing derived from the counterweight's centre of mass ({100 * TAIL_BEYOND_COM:g} % beyond"
-             f" it); exclusion zone = tail swing + {1000 * EXCLUSION_MARGIN_M:g} mm (BS 7121-1); the load drawn as a"
-             " square of its projected area",)
+    notes = (f"carrier outline derived from the pads (the EU road width, or 40 % of the spread across); tail swing"
+             f" derived from the counterweight's centre of mass ({100 * TAIL_BEYOND_COM:g} % beyond it); exclusion zone"
+             " = tail swing + the BS 7121-1 clearance against trapping; the load drawn as a square of its projected"
+             " area",)
     return Scene(
         title=f"{crane.name}{config}", pads_m=pads, carrier_outline_m=carrier_outline(pads),
         boom_foot_m=(float(spec.boom.foot[0]), float(spec.boom.foot[1])), boom_length_m=request.boom_length_m,

@@ -6,6 +6,7 @@ mat's own weight, and the figure of every pad's force against the slew angle
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -99,8 +100,11 @@ def pad_rows(around: "PadsAround", units: "UnitSystem") -> list[list[str]]:
     pressures, ok = around.pressures_pa, around.ok
     rows = []
     for i, name in enumerate(around.names):
-        rows.append([name, force_text(float(around.max_n[i]), units, around.gravity),
-                     fmt_angle(float(around.max_at_deg[i]), 0),
+        peak = float(around.max_n[i])
+        if math.isnan(peak):  # the crane tips at every angle: no reaction holds it
+            rows.append([name, "tips at rest", "-", "-", "-"])
+            continue
+        rows.append([name, force_text(peak, units, around.gravity), fmt_angle(float(around.max_at_deg[i]), 0),
                      "-" if pressures is None else fmt_pressure(float(pressures[i]), units),
                      "-" if ok is None else ("ok" if ok[i] else "TOO HIGH")])
     return rows
@@ -135,6 +139,8 @@ def pad_forces_figure(around: "PadsAround", units: "UnitSystem", sector_deg: tup
         ax.plot(around.angles_deg, around.forces_n[:, i] * w_factor, color=colour, label=f"pad {name}",
                 gid=f"pad-{i + 1}")
         peak, at = float(around.max_n[i]), float(around.max_at_deg[i])
+        if math.isnan(peak):
+            continue
         ax.plot([at], [peak * w_factor], "o", color=colour, markersize=5, gid=f"pad-{i + 1}-max")
         ax.annotate(f"{force_text(peak, units, around.gravity)} at {at:.0f} deg", (at, peak * w_factor),
                     textcoords="offset points", xytext=(-4 if at > 270 else 4, 4 + 9 * (i % 2)), fontsize=7,
@@ -151,7 +157,8 @@ def pad_forces_figure(around: "PadsAround", units: "UnitSystem", sector_deg: tup
                    label=f"ground limit with the mat: {force_text(limit, units, around.gravity)}")
     ax.set_xlim(0, 360)
     ax.set_xticks(np.arange(0, 361, 45))
-    top = max(float(np.nanmax(around.forces_n)), limit or 0.0) * w_factor
+    held = around.forces_n[~np.isnan(around.forces_n)]
+    top = max(float(held.max()) if held.size else 0.0, limit or 0.0, 1.0 / w_factor) * w_factor
     ax.set_ylim(0, 1.18 * top)
     ax.set_xlabel("slew angle (deg; 0 = boom over the front, anticlockwise seen from above)")
     ax.set_ylabel(f"pad force ({weight})")

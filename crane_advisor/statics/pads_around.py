@@ -132,18 +132,21 @@ class PadsAround:
 
     @property
     def max_n(self) -> np.ndarray:
-        """Per pad, the largest reaction over the turn, N."""
-        return np.asarray(np.nanmax(self.forces_n, axis=0))
+        """Per pad, the largest reaction over the turn, N (NaN: the crane tips at every angle)."""
+        held = np.where(np.isnan(self.forces_n), -np.inf, self.forces_n).max(axis=0)
+        return np.asarray(np.where(np.isfinite(held), held, np.nan))
 
     @property
     def max_at_deg(self) -> np.ndarray:
-        """Per pad, the slew angle of its largest reaction, deg (the first where it repeats)."""
-        return np.asarray(self.angles_deg[np.nanargmax(self.forces_n, axis=0)])
+        """Per pad, the slew angle of its largest reaction, deg (the first where it repeats;
+        NaN: the crane tips at every angle)."""
+        at = self.angles_deg[np.where(np.isnan(self.forces_n), -np.inf, self.forces_n).argmax(axis=0)]
+        return np.asarray(np.where(np.isnan(self.max_n), np.nan, at))
 
     @property
     def pressures_pa(self) -> np.ndarray | None:
         """Per pad, the ground pressure under its mat at its largest reaction, the mat's own
-        weight included, Pa (None: no mat)."""
+        weight included, Pa (None: no mat; NaN: no reaction holds the crane)."""
         if self.mat is None:
             return None
         return np.array([self.mat.ground_pressure(float(r), self.gravity) for r in self.max_n])
@@ -162,7 +165,7 @@ class PadsAround:
         pressures = self.pressures_pa
         if pressures is None or self.soil is None:
             return None
-        return [bool(p <= self.soil.allowable_pa * (1 + 1e-12)) for p in pressures]
+        return [bool(p <= self.soil.allowable_pa * (1 + 1e-12)) for p in pressures]  # NaN: not ok
 
     def to_dict(self) -> dict[str, Any]:
         """The reactions as plain data for JSON (units in the names; NaN as None).
@@ -179,9 +182,9 @@ class PadsAround:
             pads.append({
                 "name": name, "x_m": float(self.positions_m[i, 0]), "y_m": float(self.positions_m[i, 1]),
                 "slew_angles_deg": angles,
-                "forces_n": [None if math.isnan(f) else float(f) for f in column],
-                "max_force_n": float(self.max_n[i]), "max_at_deg": float(self.max_at_deg[i]),
-                "pressure_pa": None if pressures is None else float(pressures[i]),
+                "forces_n": [_number(f) for f in column],
+                "max_force_n": _number(self.max_n[i]), "max_at_deg": _number(self.max_at_deg[i]),
+                "pressure_pa": None if pressures is None else _number(pressures[i]),
                 "ok": None if ok is None else ok[i],
             })
         return {
@@ -194,6 +197,11 @@ class PadsAround:
             "tipping_at_deg": self.tipping_deg,
             "pads": pads,
         }
+
+
+def _number(value: float) -> float | None:
+    """``value`` for JSON: None for NaN."""
+    return None if math.isnan(value) else float(value)
 
 
 def _solve(crane: Crane, weight: float, cog: np.ndarray) -> np.ndarray:
@@ -267,8 +275,7 @@ def pads_around(crane: Crane, lengths: tuple[float, ...], radius_m: float, hangi
     angles = np.arange(0.0, 360.0, step_deg)
     alpha = np.radians(angles)
     per_boom = np.stack([_reactions(crane, length, radius_m, hanging_kg, wind_n, alpha) for length in lengths])
-    forces = per_boom.max(axis=0)
-    forces[np.isnan(per_boom).any(axis=0)] = np.nan
+    forces = per_boom.max(axis=0)  # NaN where either boom tips
     pose = crane.pose(lengths[0], radius_m)
     masses, _ = crane.fixed_masses(pose, 0.0)
     weight = (float(masses.sum()) + hanging_kg) * crane.gravity * math.cos(math.radians(crane.slope.angle_deg))
