@@ -178,6 +178,10 @@ def test_clearances_against_hand_calculations(scene, ltm: Crane):
     assert line.distance_m == pytest.approx(np.linalg.norm(q - (foot + s * d)), rel=1e-12)
     outside = replace(scene, obstacles=(Box("shed", -30.0, -30.0, -25.0, -25.0, 4.0),))
     assert clearances(outside) == []  # the slew 60 -> 150 deg never passes over it
+    tower = Box("tower", -1.0, 5.0, 1.0, 11.0, 30.0)  # 5-11 m out at 90 deg, above the tip: the boom meets it
+    struck = {c.part: c for c in clearances(replace(scene, obstacles=(tower,)))}
+    assert struck["boom"].distance_m == 0.0
+    assert struck["load"].distance_m == pytest.approx(load_bottom - 30.0) and struck["load"].distance_m < 0
 
 
 def test_drawing_files_are_written_and_repeat_byte_for_byte(scene, tmp_path):
