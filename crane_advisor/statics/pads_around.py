@@ -41,14 +41,14 @@ _DIRECTIONS = ("front", "front-left", "left", "rear-left", "rear", "rear-right",
 
 def pad_name(index: int, x_m: float, y_m: float) -> str:
     """A pad's name: its number (1-based, the crane's anticlockwise order) and where it
-    stands from the slew axis (x forward, y left).
+    stands from the centre of the pads (x forward, y left).
 
     Parameters
     ----------
     index : int
         0-based position in the crane's pad order.
     x_m, y_m : float
-        The pad centre, m.
+        The pad centre from the centre of the pads, m.
 
     Returns
     -------
@@ -279,6 +279,7 @@ def pads_around(crane: Crane, lengths: tuple[float, ...], radius_m: float, hangi
     pose = crane.pose(lengths[0], radius_m)
     masses, _ = crane.fixed_masses(pose, 0.0)
     weight = (float(masses.sum()) + hanging_kg) * crane.gravity * math.cos(math.radians(crane.slope.angle_deg))
-    names = tuple(pad_name(i, float(x), float(y)) for i, (x, y) in enumerate(crane.pads))
+    centre = crane.pads.mean(axis=0)
+    names = tuple(pad_name(i, float(x), float(y)) for i, (x, y) in enumerate(crane.pads - centre))
     return PadsAround(names, np.array(crane.pads, dtype=float), angles, forces, weight, crane.gravity, mat, soil,
                       crane.slope.angle_deg)
