@@ -196,9 +196,14 @@ def test_drawing_files_are_written_and_repeat_byte_for_byte(scene, tmp_path):
 
 
 def test_lift_drawings_option(cli, tmp_path):
-    code, _, err = cli("lift", LTM, "--boom-length", "22", "--radius", "10", "--load", "5t", "--engine", "pendulum",
-                       "--mat", "1.2 m x 1.2 m", "--drawings", tmp_path / "drawings")
+    code, out, err = cli("lift", LTM, "--boom-length", "22", "--radius", "10", "--load", "5t", "--engine", "pendulum",
+                         "--mat", "1.2 m x 1.2 m", "--drawings", tmp_path / "drawings")
     assert code == 0, err
+    # the text output's full-turn table: each pad's largest force as t = kN, its angle, its mat's pressure
+    rows = re.findall(r"│ +(\d [a-z-]+) │ ([\d.]+) t = ([\d.]+) kN │ +(\d+) deg │ +([\d.]+) kPa │", out)
+    assert [r[0] for r in rows] == ["1 front-left", "2 rear-left", "3 rear-right", "4 front-right"]
+    for _, tonnes, kilonewtons, _, _ in rows:
+        assert float(kilonewtons) == pytest.approx(float(tonnes) * load_spec(LTM).gravity, rel=6e-3)  # 3 digits each
     names = sorted(p.name for p in (tmp_path / "drawings").iterdir())
     assert names == ["elevation.png", "elevation.svg", "plan.png", "plan.svg"]
     assert "wrote" in err and "plan.svg" in err
