@@ -219,11 +219,14 @@ def test_plan_pdf_has_the_drawing_pages(lift, scene):
     reader = PdfReader(io.BytesIO(pdf))
     texts = [page.extract_text() for page in reader.pages]
     headings = {"A.1 Plan view (scale 1:": 2, "A.2 Elevation at the pick (scale 1:": 1,  # the plan with its layout
-                "A.3 Outrigger pad forces": 1}
-    for heading, images in headings.items():
+                "A.3 Outrigger pad forces": 1, "B. The inputs of this plan": 0}
+    starts = []
+    for heading in headings:
         pages = [i for i, t in enumerate(texts) if heading in t]
         assert len(pages) == 1, heading
-        assert len(reader.pages[pages[0]].images) == images  # the drawings themselves
+        starts.append(pages[0])
+    for (heading, images), start, end in zip(headings.items(), starts, starts[1:]):
+        assert sum(len(reader.pages[i].images) for i in range(start, end)) == images, heading  # the drawings
     scale = re.search(r"A\.1 Plan view \(scale 1:(\d+)", "\n".join(texts))
     assert scale is not None and int(scale.group(1)) == plan_figure(scene, SI).axes[0].drawing_scale
     assert "Over a full turn" in "\n".join(texts) and "Outrigger layout (scale 1:" in "\n".join(texts)

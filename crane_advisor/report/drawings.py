@@ -104,7 +104,7 @@ def drawing_pages(lift: "Lift", scene: "Scene", units: "UnitSystem", heading: "P
     -------
     list of reportlab flowables
     """
-    from reportlab.platypus import PageBreak, Paragraph
+    from reportlab.platypus import KeepTogether, PageBreak, Paragraph
 
     from crane_advisor.report.pad_forces import pad_forces_figure
 
@@ -113,13 +113,14 @@ def drawing_pages(lift: "Lift", scene: "Scene", units: "UnitSystem", heading: "P
     for i, (stem, fig) in enumerate(drawing_figures(scene, units).items(), 1):
         scale = fig.axes[0].drawing_scale  # type: ignore[attr-defined]
         story += [PageBreak(), Paragraph(escape(f"{prefix}{i} {DRAWINGS[stem]} (scale 1:{scale} printed at 100 %)"),
-                                         heading), _image(fig)]
+                                         heading)]
+        story += [Paragraph(escape(note), small) for note in scene.notes]  # above: never a page of its own
+        story.append(_image(fig))
         if stem == "plan":
             layout = layout_figure(scene, units)
             scale = layout.axes[0].drawing_scale  # type: ignore[attr-defined]
-            story += [Paragraph(escape(f"Outrigger layout (scale 1:{scale} printed at 100 %)"), small),
-                      _image(layout)]
-        story += [Paragraph(escape(note), small) for note in scene.notes]
+            story.append(KeepTogether([Paragraph(escape(f"Outrigger layout (scale 1:{scale} printed at 100 %)"), small),
+                                       _image(layout)]))
     around = lift.pads_360
     if around is not None:
         fig = pad_forces_figure(around, units, scene.sector_deg, width=7.2, height=4.4)
