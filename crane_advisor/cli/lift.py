@@ -73,6 +73,7 @@ def lift(
     as_json: JsonOpt = False,
     output: Annotated[Path | None, typer.Option("-o", "--output", help="Write the lift plan PDF (static and dynamic results, assumptions, sign-off).", metavar="PLAN.pdf")] = None,
     card: Annotated[Path | None, typer.Option("--card", help="Write the one-page cab card PDF for the operator.", metavar="CARD.pdf")] = None,
+    drawings: Annotated[Path | None, typer.Option("--drawings", help="Write the lift drawings into this folder: plan.png/.svg (footprint, mats, slew sector, exclusion zone) and elevation.png/.svg (boom, rope, load, heights), to scale.", metavar="DIR")] = None,
     date: Annotated[str | None, typer.Option("--date", help="Date printed on the PDFs, YYYY-MM-DD (default: today).", metavar="YYYY-MM-DD")] = None,
     config: ConfigOpt = None,
     interpolate: Annotated[bool, typer.Option("--interpolate", help="Also show each chart's rating interpolated between listed radii and boom lengths, labelled (only where the manufacturer permits it, e.g. through the LMI). The decision uses the trade's rule either way: the smallest bracketing listed rating.")] = False,
@@ -96,7 +97,7 @@ def lift(
     every obstacle, the slings and the reeving; every option given overrides the file.
     """
     from crane_advisor.core.errors import InputError
-    from crane_advisor.core.files import check_output, output_errors, write_atomic
+    from crane_advisor.core.files import check_output, check_output_dir, output_errors, write_atomic
     from crane_advisor.core.formatting import UnitSystem
     from crane_advisor.lift.plan_check import lift_checks, with_plan
     from crane_advisor.report.advisory import parse_date
@@ -112,6 +113,8 @@ def lift(
     for path, what in ((output, "-o"), (card, "--card")):
         if path is not None:
             check_output(path, [spec_file], what)
+    if drawings is not None:
+        check_output_dir(drawings, [spec_file], "--drawings", (".png", ".svg"))
     if output is not None and card is not None and output.resolve() == card.resolve():
         raise InputError("--card: must be another file than -o")
     given = {"--boom-length": boom_length, "--radius": radius, "--load": load, "--rigging": rigging, "--rope": rope,
@@ -147,11 +150,23 @@ def lift(
         from crane_advisor.report.lift_card import render_card
         from crane_advisor.report.lift_pages import render_plan
 
-        for path, render in ((output, render_plan), (card, render_card)):
-            if path is not None:
-                with output_errors(path, "-o" if path is output else "--card"):
-                    write_atomic(path, render(result, u, when))
-                written(path)
+        if output is not None:
+            with output_errors(output, "-o"):
+                write_atomic(output, render_plan(result, u, when, plan=None if from_file is None else from_file.plan,
+                                                 checks=checks, lift_file=None if from_file is None else from_file.data))
+            written(output)
+        if card is not None:
+            with output_errors(card, "--card"):
+                write_atomic(card, render_card(result, u, when))
+            written(card)
+    if drawings is not None:
+        from crane_advisor.report.drawings import write_drawings
+        from crane_advisor.report.lift_scene import scene_of_lift
+
+        with output_errors(drawings, "--drawings"):
+            for path in write_drawings(drawings, scene_of_lift(result, None if from_file is None else from_file.plan),
+                                       u):
+                written(drawings / path.name)  # as given, not resolved
     if as_json:
         from crane_advisor.report.plan_render import plan_json
         from crane_advisor.report.render import lift_json
@@ -306,6 +321,27 @@ def _check(crane: "Crane", request: "LiftRequest") -> "Lift":
     raise typer.Exit(130)
 
 
+def _print_pads_360(result: "Lift", u: "UnitSystem") -> None:
+    """The largest force of each pad over a full turn, with its mat's pressure."""
+    from rich.table import Table
+
+    from crane_advisor.report.pad_forces import pad_rows
+
+    around = result.pads_360
+    assert around is not None
+    slope = f", on the {around.slope_deg:g} deg slope" if around.slope_deg else ""
+    table = Table(title=f"Outrigger pads over a full turn (0-359 deg at rest{slope}): the largest force")
+    for col in ("pad", "largest force", "at slew", "under mat, mat weight in", "ground"):
+        table.add_column(col, justify="right")
+    for row in pad_rows(around, u):
+        table.add_row(*row)
+    console().print(table)
+    if around.tipping_deg:
+        console().print(f"the crane tips at rest at slew angles {around.tipping_deg[0]:g} to"
+                        f" {around.tipping_deg[-1]:g} deg ({len(around.tipping_deg)} of the turn's angles)",
+                        markup=False, highlight=False)
+
+
 def _print_lift(result: "Lift", u: "UnitSystem") -> None:
     from rich.table import Table
     from rich.text import Text
@@ -322,8 +358,8 @@ def _print_lift(result: "Lift", u: "UnitSystem") -> None:
         resets_text,
         side_load_texts,
         speed_text,
-        wind_text,
     )
+    from crane_advisor.report.lift_wind import wind_text
     from crane_advisor.report.render import finding_text, gross_text, load_text, note_text, rated_text
 
     out = console()
@@ -372,6 +408,8 @@ def _print_lift(result: "Lift", u: "UnitSystem") -> None:
                      fmt_angle(p.slew_angle_deg, 0), fmt_pressure(p.pressure_pa, u),
                      "-" if p.ok is None else ("ok" if p.ok else "TOO HIGH"))
     out.print(pads)
+    if result.pads_360 is not None:
+        _print_pads_360(result, u)
 
     if result.unshaped is not None and result.shaped is not None:
         dyn = Table(title=f"Slew speed ({result.drive_max_deg_s:g} deg/s drive max; {reserve_statement(r.reserve)},"

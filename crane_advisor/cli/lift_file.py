@@ -5,6 +5,7 @@ option the user gave replaces its field), the crane loaded and the lift file's c
 from __future__ import annotations
 
 import copy
+import datetime
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -56,12 +57,16 @@ class FileLift:
         The lift file's checks.
     spec_path : Path
         The crane spec the file names.
+    data : dict
+        The file's mapping as written, the options laid over it (dates as ISO text): what a
+        plan embeds to be made again.
     """
 
     plan: "LiftFile"
     crane: "Crane"
     checks: "PlanChecks"
     spec_path: Path
+    data: dict[str, Any]
 
 
 def _laid_over(data: dict[str, Any], given: Mapping[str, str | None]) -> dict[str, Any]:
@@ -117,7 +122,8 @@ def file_lift(path: Path, data: dict[str, Any], given: Mapping[str, str | None])
     from crane_advisor.lift.plan_loading import parse_lift_file
     from crane_advisor.statics.slope import Slope
 
-    loaded = parse_lift_file(_laid_over(data, given), path)
+    laid = _laid_over(data, given)
+    loaded = parse_lift_file(laid, path)
     plan = loaded.plan
     if not loaded.spec_path.is_file():
         raise InputError(f"crane.spec: {plan.crane.spec!r} is not a file (a path relative to the lift file,"
@@ -135,7 +141,16 @@ def file_lift(path: Path, data: dict[str, Any], given: Mapping[str, str | None])
     elif plan.slope_deg is not None:
         crane = crane.with_slope(Slope(plan.slope_deg, plan.slope_toward_deg))
     path_ = plan_path(crane, plan)
-    return FileLift(plan, crane, plan_checks(crane, plan, path_), loaded.spec_path)
+    return FileLift(plan, crane, plan_checks(crane, plan, path_), loaded.spec_path, _as_text_dates(laid))
+
+
+def _as_text_dates(value: Any) -> Any:
+    """``value`` (YAML data) with every date and time as ISO text, so that it is JSON."""
+    if isinstance(value, dict):
+        return {key: _as_text_dates(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [_as_text_dates(item) for item in value]
+    return value.isoformat() if isinstance(value, (datetime.date, datetime.time)) else value
 
 
 def write_template(path: Path, spec_file: Path | None, config: str | None) -> None:

@@ -268,7 +268,7 @@ def critical_reasons(utilisation: float | None, over_people: bool, power_lines: 
     Parameters
     ----------
     utilisation : float or None
-        The largest on the path (None: not rated).
+        The largest on the path (None: not rated, and so critical).
     over_people, power_lines, tandem : bool
         The load passes over people; the lift file lists power lines; a tandem lift.
 
@@ -280,10 +280,15 @@ def critical_reasons(utilisation: float | None, over_people: bool, power_lines: 
     --------
     >>> critical_reasons(0.8, False, True, False)
     ['utilisation 80 % (75 % or more)', 'near power lines']
+    >>> critical_reasons(0.7499, False, False, False), critical_reasons(0.7599, False, False, False)
+    ([], ['utilisation 75 % (75 % or more)'])
     """
     reasons = []
-    if utilisation is not None and utilisation >= CRITICAL_UTILISATION:
-        reasons.append(f"utilisation {100 * utilisation:.0f} % ({100 * CRITICAL_UTILISATION:.0f} % or more)")
+    if utilisation is None:  # not rated here (the lift is refused): not known to be below
+        reasons.append("the load is not rated here: its utilisation is unknown")
+    elif utilisation >= CRITICAL_UTILISATION:  # rounded down: 74.6 % is not printed as 75 %
+        reasons.append(f"utilisation {math.floor(100 * utilisation):.0f} % ({100 * CRITICAL_UTILISATION:.0f} % or"
+                       " more)")
     if over_people:
         reasons.append("over people")
     if power_lines:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import datetime as _dt
 import io
 import math
+from typing import Any
 from xml.sax.saxutils import escape
 
 from reportlab.lib import colors
@@ -27,21 +28,35 @@ from crane_advisor.core.display import (
     fmt_pressure,
     fmt_reaction,
     fmt_seconds,
-    wind_limit_text,
-    wind_speed_text,
 )
-from crane_advisor.core.formatting import Units, UnitSystem, fmt_length, round_to_step
+from crane_advisor.core.formatting import UnitSystem, fmt_length, round_to_step
 from crane_advisor.core.units import rpm_from_deg_s
 from crane_advisor.dynamics.outcome import Outcome
 from crane_advisor.dynamics.side_load import AdviceLimit
-from crane_advisor.lift.outcome import Lift, SpeedLimits, WindCheck
+from crane_advisor.lift.outcome import Lift, SpeedLimits
+from crane_advisor.lift.plan_check import PlanChecks, critical_reasons
+from crane_advisor.lift.plan_file import LiftFile
 from crane_advisor.lift.speeds import ENGINE_ALLOWANCE
 from crane_advisor.report import outcome_style
+from crane_advisor.report.drawings import drawing_pages
+from crane_advisor.report.lift_scene import Scene, scene_of_lift
+from crane_advisor.report.lift_wind import wind_rows
+from crane_advisor.report.pad_forces import pad_rows as full_turn_rows
+from crane_advisor.report.plan_document import (
+    SECTIONS,
+    assumption_texts,
+    attach_inputs,
+    contingency_items,
+    inputs_page,
+    job_rows,
+    numbered_canvas,
+)
+from crane_advisor.report.plan_inputs import plan_id, plan_inputs
+from crane_advisor.report.plan_render import plan_rows
 from crane_advisor.report.render import (
     finding_text,
     gross_text,
     load_text,
-    note_text,
     rated_text,
 )
 
@@ -227,35 +242,6 @@ def resets_text(lift: Lift, units: UnitSystem) -> str | None:
     return f"hoisting to {fmt_length(to, units)}: re-set the shaper {', '.join(parts)}"
 
 
-def wind_text(wind: WindCheck, units: UnitSystem) -> str:
-    """The wind of a lift in one line: the gust at the tip (or still air), the permissible
-    gust and mean for this load, and the force on the load.
-
-    Parameters
-    ----------
-    wind : WindCheck
-        The lift's wind check.
-    units : UnitSystem
-        Display units.
-
-    Returns
-    -------
-    str
-    """
-    given = "still air" if wind.speed_m_s is None else wind_speed_text(wind.speed_m_s, units)
-    if wind.mean_10m_m_s is not None:
-        given += f" (from {wind_speed_text(wind.mean_10m_m_s, units, '{:g}')} mean at 10 m)"
-    return (f"{given}; permitted for this load {wind_limit_text(wind.permissible_m_s, units)} at the tip"
-            f" ({fmt_length(wind.tip_height_m, units)} up; a {wind_limit_text(wind.permissible_mean_m_s, units)} mean"
-            f" at 10 m; chart {_chart_wind_text(wind.chart_wind_speed_m_s, units)}); force on the load"
-            f" {fmt_reaction(wind.force_n, units)}")
-
-
-def _chart_wind_text(m_s: float, units: UnitSystem) -> str:
-    """The chart's wind speed, a limit: as given in m/s (SI), rounded down in mph (imperial)."""
-    return wind_limit_text(m_s, units) if units.name == Units.IMPERIAL.value else f"{m_s:g} m/s"
-
-
 def _styles() -> dict[str, ParagraphStyle]:
     body = ParagraphStyle("body", fontName=FONT, fontSize=9.5, leading=12, spaceAfter=4)
     return {
@@ -313,9 +299,14 @@ def _dynamic_rows(lift: Lift, u: UnitSystem) -> list[list[str]]:
     return rows
 
 
-def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
-    """The lift plan (A4 portrait): the lift, the verdict, static and dynamic results with
-    their assumptions, pad loads and mats, wind, the shaper, and a sign-off block.
+def render_plan(lift: Lift, units: UnitSystem, date: _dt.date, scene: Scene | None = None,
+                plan: LiftFile | None = None, checks: PlanChecks | None = None,
+                lift_file: dict[str, Any] | None = None) -> bytes:
+    """The lift plan (A4 portrait) in the order of a BS 7121-1 method statement
+    (:data:`~crane_advisor.report.plan_document.SECTIONS`): job, crane and configuration, load
+    and rigging, ground, wind, the dynamic slew advice, contingency, sign-off; then the
+    drawings (:mod:`crane_advisor.report.drawings`) and the inputs, also attached as a file.
+    Every page says "page N of M" and the plan identifier, and a critical lift is marked so.
 
     Parameters
     ----------
@@ -325,6 +316,15 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
         Display units.
     date : datetime.date
         Printed on the plan.
+    scene : Scene, optional
+        What the drawings show (default: :func:`~crane_advisor.report.lift_scene.scene_of_lift`).
+    plan : LiftFile, optional
+        The lift file the lift was checked from: its job, positions and obstacles, and embedded.
+    checks : PlanChecks, optional
+        Its checks (pick to set, clearances, slings, reeving, the critical lift's reasons;
+        default: the critical lift by the utilisation alone).
+    lift_file : dict, optional
+        The lift file's mapping as written, embedded in the plan.
 
     Returns
     -------
@@ -334,14 +334,26 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
     st = _styles()
     u = units
     r, crane = lift.request, lift.crane
+    scene = scene_of_lift(lift, plan) if scene is None else scene
+    inputs = plan_inputs(lift, u, lift_file)
+    identifier = plan_id(inputs)
+    job = None if plan is None else plan.job
+    critical = critical_reasons(lift.utilisation, False, False, False) if checks is None else checks.critical
+    plan_rows_ = [] if checks is None else plan_rows(checks, u)[1:]  # its first row is the category
     buffer = io.BytesIO()
     doc = SimpleDocTemplate(buffer, pagesize=A4, invariant=1, pageCompression=1, leftMargin=40, rightMargin=40,
-                            topMargin=40, bottomMargin=40, title=f"Lift plan: {crane.name}",
+                            topMargin=40, bottomMargin=40, title=f"Lift plan {identifier}: {crane.name}",
                             author=f"crane-advisor {__version__}", creator=f"crane-advisor {__version__}")
     full = A4[0] - 80
-    story: list = [Paragraph(escape(f"Lift plan: {crane.name}"), st["title"]),
+
+    def heading(number: int) -> Paragraph:
+        return Paragraph(f"{number}. {SECTIONS[number - 1]}", st["h1"])
+
+    story: list = [Paragraph(escape(f"Lift plan {identifier}: {crane.name}"), st["title"]),
                    Paragraph(escape(f"{date.isoformat()} | crane-advisor {__version__} | engine {r.engine.value}"
                                     f" | units {u.name}"), st["small"])]
+    if critical:
+        story.append(Paragraph(escape("CRITICAL LIFT: " + "; ".join(critical)), st["verdict_no"]))
     if lift.permitted:
         story.append(Paragraph("LIFT PERMITTED", st["verdict_ok"]))
     else:
@@ -350,20 +362,39 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
             text = finding_text(finding, u)
             story.append(Paragraph(escape(f"- {text}"), st["body"]))
 
-    story.append(Paragraph("1. The lift", st["h1"]))
+    story += [heading(1), _table(job_rows(identifier, date.isoformat(), critical, job), [170, full - 170], st,
+                                 header=False)]
+
+    story.append(heading(2))
     rows = [
-        ["crane", crane.name + (f", configuration {crane.configuration_name}" if crane.configuration_name else "")],
+        ["crane", crane.name],
+        ["configuration", crane.configuration_name or "as the spec describes it (no named configurations)"],
+        ["ratings rest on", crane.provenance.kind.banner or crane.provenance.kind.value],
         ["boom, radius", f"{fmt_length(r.boom_length_m, u)}, {fmt_length(r.radius_m, u)}"],
         ["rope (tip sheave to load centre)", fmt_length(crane.rope_length, u)],
         ["slew sector", f"{r.start_deg:g} to {r.end_deg:g} deg (0 = boom over the front)"],
+        ["standing", (lift.slope_note or "level")],
+    ]
+    story.append(_table(rows, [170, full - 170], st, header=False))
+
+    story.append(heading(3))
+    rows = [
         ["load as given", load_text(lift, u)],
         list(gross_text(lift, u)),
         ["rated load here (this rope)", rated_text(lift, u)],
         ["utilisation", "-" if lift.utilisation is None else f"{100 * lift.utilisation:.0f} % of the rated load"],
+        ["category", ("CRITICAL LIFT: " + "; ".join(critical)) if critical else "standard lift"],
     ]
+    if plan is not None:
+        load = plan.load
+        rows[1:1] = [["weight from", load.weight_source],
+                     ["dimensions", " x ".join(fmt_length(d, u) for d in load.dimensions) + " (length, width, height)"]]
     story.append(_table(rows, [170, full - 170], st, header=False))
+    if plan_rows_:
+        story.append(Paragraph("Pick to set, clearances, slings and reeving (the lift file's checks)", st["cellb"]))
+        story.append(_table([list(row) for row in plan_rows_], [170, full - 170], st, header=False))
 
-    story.append(Paragraph("2. Outrigger pads and ground", st["h1"]))
+    story.append(heading(4))
     pad_rows = [["pad", f"x, y ({u.length_unit})", "largest reaction", "at slew angle", "smallest", "under mat",
                  "ground"]]
     for i, pad in enumerate(lift.pads, 1):
@@ -372,6 +403,11 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
                          fmt_pressure(pad.pressure_pa, u),
                          "-" if pad.ok is None else ("ok" if pad.ok else "TOO HIGH")])
     story.append(_table(pad_rows, [30, 80, 85, 70, 70, 80, full - 415], st))
+    if lift.pads_360 is not None:
+        story.append(Paragraph("Over a full turn, 0-359 deg at rest (the pad forces figure, A.3); the ground"
+                               " pressure with the mat's own weight:", st["small"]))
+        story.append(_table([["pad", "largest force", "at slew angle", "under mat", "ground"],
+                             *full_turn_rows(lift.pads_360, u)], [90, 120, 80, 90, full - 380], st))
     ground = []
     if r.mat is not None:
         ground.append(f"mats {fmt_length(r.mat.width_m, u)} x {fmt_length(r.mat.length_m, u)} under each pad")
@@ -386,31 +422,14 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
     story.append(Paragraph(escape("; ".join(ground) or "no mats or ground given: pressures not checked"),
                            st["body"]))
 
-    story.append(Paragraph("3. Wind", st["h1"]))
-    w = lift.wind
-    given = ("still air (none given)" if w.speed_m_s is None
-             else f"{wind_speed_text(w.speed_m_s, u)} 3-s gust at the boom tip ({fmt_length(w.tip_height_m, u)} up)"
-             + ("" if w.mean_10m_m_s is None
-                else f", from a {wind_speed_text(w.mean_10m_m_s, u, '{:g}')} 10-min mean at 10 m"))
-    wind_rows = [
-        ["wind", given],
-        ["load's wind area", f"{fmt_area(w.projected_area_m2, u)} projected"
-         f" x c_w {r.drag_coefficient:g} = {fmt_area(w.resistance_area_m2, u)}"
-         + (" (the chart's 1.2 m^2/t assumed)" if w.area_assumed else "")],
-        ["permissible wind for this load", f"{wind_limit_text(w.permissible_m_s, u)} = chart"
-         f" {_chart_wind_text(w.chart_wind_speed_m_s, u)} x sqrt(1.2 m^2/t x gross load / wind area), at most the"
-         " chart's"],
-        ["force on the load", f"{fmt_reaction(w.force_n, u)} (1/2 rho v^2 c_w A, EN 13000's air density) of the"
-         f" gust at the load ({'-' if w.speed_at_load_m_s is None else wind_speed_text(w.speed_at_load_m_s, u)},"
-         f" {fmt_length(w.load_height_m, u)} up, V(z) = [(z/10 m)^0.14 + 0.4] v), in the checks above and below,"
-         " radially outward"],
-        ["verdict", "-" if w.ok is None else ("ok" if w.ok else "ABOVE the permissible wind")],
-    ]
-    story.append(_table(wind_rows, [170, full - 170], st, header=False))
+    story.append(heading(5))
+    story.append(_table(wind_rows(lift, u), [170, full - 170], st, header=False))
 
-    if lift.unshaped is not None and lift.shaped is not None:
+    story.append(heading(6))
+    if lift.unshaped is None or lift.shaped is None:
+        story.append(Paragraph("No slew was simulated (see the verdict): no speed is advised.", st["body"]))
+    else:
         story.append(KeepTogether([
-            Paragraph("4. Slew speed", st["h1"]),
             _table(_dynamic_rows(lift, u), [170, (full - 170) / 2, (full - 170) / 2], st),
             Paragraph(escape(
                 f"Drive max {speed_text(lift.drive_max_deg_s)}. Recommended = the highest speed up to the drive max"
@@ -430,30 +449,22 @@ def render_plan(lift: Lift, units: UnitSystem, date: _dt.date) -> bytes:
         ["rope band", "-" if band is None else f"{band_text(band, u)}: residual swing"
          f" within {100 * lift.band.level:.0f} % of unshaped; re-set the shaper outside it"],
     ]
-    story.append(Paragraph("5. Shaper", st["h1"]))
+    story.append(Paragraph("The shaper", st["cellb"]))
     story.append(_table(shaper_rows, [170, full - 170], st, header=False))
 
-    heading = Paragraph("6. Assumptions and notes", st["h1"])
-    assumptions = [
-        "Static: the crane at rest with the load hanging at the radius; rigid carrier on equal-stiffness pads, a pad"
-        " that would pull is re-solved as lifted; the wind force acts at the boom tip, radially outward.",
-        "Dynamic: slews of the sector simulated (rigid crane on its pads, load on a rigid massless rope, no damping);"
-        " the stability margin is the ground reaction's distance to the nearest tipping line over its value at rest"
-        " without wind.",
-        "Ground pressures are uniform under rigid mats; soil classes are presumed values (BS 8004): a geotechnical"
-        " assessment of the site governs.",
-        "The manufacturer's load chart, the crane's LMI and the site's lift plan govern; this check does not"
-        " replace them.",
-        *([lift.slope_note[0].upper() + lift.slope_note[1:] + "."] if lift.slope_note else []),
-        *(note_text(note, u) for note in lift.notes),
-    ]
-    items = [Paragraph(escape(f"- {text}"), st["small"]) for text in assumptions]
-    story += [KeepTogether([heading, items[0]]), *items[1:]]
+    story.append(heading(7))
+    story += [Paragraph(escape(f"- {text}"), st["body"])
+              for text in contingency_items(lift, u, scene.exclusion_radius_m)]
+    notes_heading = Paragraph("Assumptions and notes", st["cellb"])
+    items = [Paragraph(escape(f"- {text}"), st["small"]) for text in assumption_texts(lift, u)]
+    story += [KeepTogether([notes_heading, items[0]]), *items[1:]]
     story.append(Spacer(1, 10))
     sign = [["role", "name", "signature", "date"]] + [[role, "", "", ""] for role in
                                                        ("Lift planner", "Lift supervisor", "Crane operator")]
     sign_table = _table(sign, [110, 150, 150, full - 410], st)
     sign_table.setStyle(TableStyle([("BOTTOMPADDING", (0, 1), (-1, -1), 18)]))
-    story.append(KeepTogether([Paragraph("7. Sign-off", st["h1"]), sign_table]))
-    doc.build(story)
-    return buffer.getvalue()
+    story.append(KeepTogether([heading(8), sign_table]))
+    story += drawing_pages(lift, scene, u, st["h1"], st["small"], "A")
+    story += inputs_page(inputs, st["h1"], st["small"])
+    doc.build(story, canvasmaker=numbered_canvas(f"Lift plan {identifier} | {crane.name}", bool(critical)))
+    return attach_inputs(buffer.getvalue(), inputs)
