@@ -116,12 +116,14 @@ def test_sector_pad_loads_balance_the_crane_computed_from_the_spec(at60: Crane):
 
 def test_the_lift_reports_each_pads_largest_reaction_and_its_pressure(lab_lift):
     for pad in lab_lift.pads:
-        assert pad.pressure_pa == pytest.approx(pad.reaction_n / 0.0025)
+        # the mat's own weight too: 160 kg/m^2 (a 0.15 m timber mat) x 0.0025 m^2 = 0.4 kg
+        assert pad.pressure_pa == pytest.approx((pad.reaction_n + 0.4 * lab_lift.crane.gravity) / 0.0025)
         assert pad.ok is (pad.pressure_pa <= 50e3)
     static = max(p.reaction_n for p in lab_lift.pads)
     ground = lab_lift.ground  # the mats take the larger of the static and the recommended slews' reaction
     assert ground.static_n == static and ground.reaction_n == max(static, ground.dynamic_n)
-    assert lab_lift.needed_mat_area_m2 == pytest.approx(ground.reaction_n / 50e3)
+    # A = R / (p - 160 kg/m^2 g): the needed mat's own weight on the ground too
+    assert lab_lift.needed_mat_area_m2 == pytest.approx(ground.reaction_n / (50e3 - 160.0 * lab_lift.crane.gravity))
 
 
 # ---------------------------------------------------------------------------------- wind

@@ -221,7 +221,8 @@ def test_the_mats_are_checked_with_the_larger_of_the_static_and_dynamic_reaction
     assert ground.static_n == pytest.approx(float(reactions.max()), rel=1e-12)
     assert ground.dynamic_n > 1.005 * ground.static_n and ground.dynamic_governs
     assert ground.reaction_n == ground.dynamic_n and ground.governed_by.startswith("dynamic at ")
-    assert ground.pressure_pa == pytest.approx(ground.dynamic_n / 0.05**2, rel=1e-12)
+    # with the mat's own weight: 160 kg/m^2 x 0.0025 m^2 = 0.4 kg
+    assert ground.pressure_pa == pytest.approx((ground.dynamic_n + 0.4 * 9.81) / 0.05**2, rel=1e-12)  # the spec's g
     for dynamic, governs in ((1.01 * ground.static_n, True), (0.99 * ground.static_n, False)):
         other = replace(ground, dynamic_n=dynamic)
         assert other.dynamic_governs is governs and other.reaction_n == max(dynamic, ground.static_n)
@@ -239,10 +240,14 @@ def test_the_mats_pressure_is_refused_above_the_soils_allowable(lab, lab_ground,
     reactions, ground = lab_ground
     mat = Mat(0.05, 0.05)
     static = float(reactions.max())
-    worst = {"static": static, "between": (static + ground.dynamic_n) / 2, "dynamic": ground.dynamic_n}[basis] / 0.05**2
+    mat_n = 0.4 * lab.gravity  # the mat's own weight: 160 kg/m^2 x 0.0025 m^2
+    worst = ({"static": static, "between": (static + ground.dynamic_n) / 2, "dynamic": ground.dynamic_n}[basis]
+             + mat_n) / 0.05**2
     soil = Soil(fraction * worst)
     lift = check_lift(lab, LiftRequest(0.9144, 0.7, 0.45, mat=mat, soil=soil, engine=PENDULUM), settings=COARSE)
-    assert lift.needed_mat_area_m2 == pytest.approx(ground.dynamic_n / soil.allowable_pa, rel=1e-12)
+    # A = R / (p - 160 kg/m^2 g): the needed mat's own weight on the ground too
+    assert lift.needed_mat_area_m2 == pytest.approx(ground.dynamic_n / (soil.allowable_pa - 160.0 * lab.gravity),
+                                                    rel=1e-12)
     worst_pad = int(np.argmax(reactions.max(axis=0))) + 1
     if refused is None:
         assert lift.permitted, codes(lift)
@@ -254,7 +259,7 @@ def test_the_mats_pressure_is_refused_above_the_soils_allowable(lab, lab_ground,
         assert worst_pad in values["pads"] and values["pressure_pa"] == pytest.approx(worst, rel=1e-12)
     else:
         assert values["pads"] == [] and values["governed_by"].startswith("dynamic at ")
-        assert values["pressure_pa"] == pytest.approx(ground.dynamic_n / 0.05**2, rel=1e-12)
+        assert values["pressure_pa"] == pytest.approx((ground.dynamic_n + mat_n) / 0.05**2, rel=1e-12)
 
 
 def _clear_rope(crane, boom, radius):

@@ -146,7 +146,7 @@ def check_lift(crane: Crane, request: LiftRequest, progress: Callable[[int, int]
                                                      "slew_angle_deg": tips_at}))
     needed = None
     if request.soil is not None and pads:
-        needed = needed_mat_area(max(p.reaction_n for p in pads), request.soil)
+        needed = needed_mat_area(max(p.reaction_n for p in pads), request.soil, crane.gravity)
         if request.mat is None:
             notes.append(Note(NoteKind.MAT_NEEDED, {"needed_m2": needed}))
     elif request.mat is not None:
@@ -196,9 +196,9 @@ def check_lift(crane: Crane, request: LiftRequest, progress: Callable[[int, int]
         if shaped is not None and unshaped is not None and max(shaped.recommended_deg_s,
                                                                unshaped.recommended_deg_s) <= 0:
             reasons.append(Finding(Reason.NO_SAFE_SPEED, {"reserve": request.reserve}))
-    ground = pad_ground(pads, request, [unshaped, shaped])
+    ground = pad_ground(pads, request, [unshaped, shaped], crane.gravity)
     if ground is not None and ground.dynamic_governs and request.soil is not None:
-        needed = needed_mat_area(ground.reaction_n, request.soil)
+        needed = needed_mat_area(ground.reaction_n, request.soil, crane.gravity)
         if ground.ok is False and not over:
             reasons.append(Finding(Reason.GROUND, {"pads": [], "pressure_pa": ground.pressure_pa,
                                                    "allowable_pa": request.soil.allowable_pa, "needed_m2": needed,

@@ -17,7 +17,8 @@ from crane_advisor.lift.request import LiftRequest
 __all__ = ["pad_ground"]
 
 
-def pad_ground(pads: list[PadLoad], request: LiftRequest, limits: list[SpeedLimits | None]) -> PadGround | None:
+def pad_ground(pads: list[PadLoad], request: LiftRequest, limits: list[SpeedLimits | None],
+               gravity: float) -> PadGround | None:
     """The pad reaction the mats are checked with (module docstring); None without pads.
 
     Parameters
@@ -28,6 +29,8 @@ def pad_ground(pads: list[PadLoad], request: LiftRequest, limits: list[SpeedLimi
         The lift (its mat and soil).
     limits : list of SpeedLimits or None
         Each command's limits (their recommended slews).
+    gravity : float
+        m/s^2: the mat's own weight adds to the pad's reaction on the ground.
 
     Returns
     -------
@@ -46,6 +49,6 @@ def pad_ground(pads: list[PadLoad], request: LiftRequest, limits: list[SpeedLimi
     ground = PadGround(static, dynamic, speed, command, None, None)
     if request.mat is None:
         return ground
-    pressure = request.mat.pressure(ground.reaction_n)
+    pressure = request.mat.ground_pressure(ground.reaction_n, gravity)
     ok = None if request.soil is None else pressure <= request.soil.allowable_pa
     return PadGround(static, dynamic, speed, command, pressure, ok)

@@ -167,7 +167,7 @@ def pad_loads(crane: Crane, request: LiftRequest, lengths: tuple[float, ...], ha
     for i, (x, y) in enumerate(crane.pads):
         k = int(np.argmax(high[:, i]))
         reaction = float(high[k, i])
-        pressure = None if request.mat is None else request.mat.pressure(reaction)
+        pressure = None if request.mat is None else request.mat.ground_pressure(reaction, crane.gravity)
         ok = None if pressure is None or request.soil is None else pressure <= request.soil.allowable_pa
         m = int(np.argmin(low[:, i]))
         pads.append(PadLoad(float(x), float(y), reaction, float(angles[k]), float(low[m, i]),

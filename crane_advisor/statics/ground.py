@@ -1,7 +1,7 @@
 """The ground under the outrigger pads: mats, soil classes and bearing pressure.
 
-Each pad's reaction spreads over its mat (a rigid rectangle: uniform pressure,
-``p = R / (w l)``); the pressure must not exceed the ground's allowable bearing
+Each pad's reaction and the mat's own weight spread over the mat (a rigid rectangle: uniform
+pressure, ``p = (R + m_mat g) / (w l)``); the pressure must not exceed the ground's allowable bearing
 pressure. Named soil classes carry presumed allowable bearing values after BS 8004:1986,
 Table 1 (also used by the CPA's *Ground conditions for construction plant*), at the
 lower end of each range, and half the stated bound for classes given only as "less
@@ -117,27 +117,6 @@ class Mat:
         """m^2."""
         return self.width_m * self.length_m
 
-    def pressure(self, reaction_n: float) -> float:
-        """Uniform ground pressure (Pa) under the mat carrying ``reaction_n`` N, the mat's own
-        weight left out (:meth:`ground_pressure` adds it).
-
-        Parameters
-        ----------
-        reaction_n : float
-            The pad's reaction, N.
-
-        Returns
-        -------
-        float
-            Pa.
-
-        Examples
-        --------
-        >>> Mat(1.2, 1.2).pressure(144_000.0)
-        100000.0
-        """
-        return reaction_n / self.area_m2
-
 
 def parse_soil(text: str) -> Soil:
     """A soil given as a class name (:data:`SOIL_CLASSES`) or an allowable pressure.
@@ -201,8 +180,9 @@ def parse_mat(text: str) -> Mat:
     return Mat(sides[0], sides[1])
 
 
-def needed_mat_area(reaction_n: float, soil: Soil) -> float:
-    """Mat area (m^2) that keeps the pressure of ``reaction_n`` within the soil's allowable.
+def needed_mat_area(reaction_n: float, soil: Soil, gravity: float) -> float:
+    """Mat area (m^2) that keeps the pressure of ``reaction_n`` and the mat's own weight
+    (:data:`MAT_AREAL_MASS` per m^2) within the soil's allowable: ``A = R / (p - a g)``.
 
     Parameters
     ----------
@@ -210,17 +190,20 @@ def needed_mat_area(reaction_n: float, soil: Soil) -> float:
         The largest pad reaction, N.
     soil : Soil
         The ground.
+    gravity : float
+        m/s^2.
 
     Returns
     -------
     float
-        m^2.
+        m^2 (infinite where the mat's own weight alone exceeds the allowable).
 
     Examples
     --------
-    >>> needed_mat_area(300_000.0, Soil(150e3))
-    2.0
+    >>> round(needed_mat_area(300_000.0, Soil(150e3), 9.81), 4)  # 2 m^2 without the mat's 160 kg/m^2
+    2.0212
     """
-    return reaction_n / soil.allowable_pa
+    net = soil.allowable_pa - MAT_AREAL_MASS * gravity
+    return reaction_n / net if net > 0 else math.inf
 
 
