@@ -3,7 +3,9 @@ model written separately from the PyBullet one to check it.
 
 Built from the spec for each case (an MJCF text, no files): the carrier is a free body
 whose only geoms are one small sphere per outrigger pad, resting on a ground plane, so
-it stands on point contacts at the pad centres and can really lift off and tip; the
+it stands on point contacts at the pad centres and can really lift off and tip (on
+elastic ground it heaves, rolls and pitches on frictionless spring contacts, held horizontally
+and in yaw where its pads' friction holds it); the
 slewing body (superstructure + boom at the case's elevation, the mass, CoM and inertia
 tensor of :func:`.bodies.slewing_body_inertia`) is a child body on a hinge about z; the
 load is a point-like body (a sphere's inertia, radius 1 % of the rope) on a ball joint
@@ -175,8 +177,8 @@ class MujocoWorld:
         if model.crane.ground is not None:  # the carrier where it settles on its springs
             self._springs(model)
             rest = springs.rest_pose(model, start_angle)
-            x, y, z, w = rest[1].as_quat()
-            d.qpos[2], d.qpos[3:7] = -rest[0], (w, x, y, z)
+            roll, pitch, _ = rest[1].as_euler("XYZ")  # the carrier's hinges: about x, then y
+            d.qpos[:3] = (-rest[0], roll, pitch)
         d.qpos[self.slew_q] = start_angle
         # the load at rest in the wind: the rope leans outward, a rotation about the boom frame's -y
         half = -0.5 * model.wind_deflection
@@ -281,9 +283,11 @@ class MujocoWorld:
         relaxes on the reference's own time scale instead: the lab crane took seconds to tilt).
         Measured on a 10 kg body on one such contact (k 10 kN/m, damping ratio 0.1): static
         settlement 0.99994 of m g / k, period 1.0015 of the spring's, damping ratio 0.1007. Set
-        on the ground's geom and the pads' alike, so that the pair's mix is theirs. The pads' friction
-        is as soft (the friction rows share the impedance; a larger ``impratio`` made the lab
-        carrier yaw 32 deg under the drive's reaction, the default 0.05 deg)."""
+        on the ground's geom and the pads' alike, so that the pair's mix is theirs. The friction
+        rows would share the impedance: on these springs the AT-60's carrier yawed 13 deg and slid
+        0.26 m under the drive's reaction (41 m / 24 m, 9 t, soft clay, 9.5 deg/s; 8 deg with
+        ``impratio`` 100 or 10000), so the contacts are frictionless here and the carrier's
+        joints hold it horizontally and in yaw (:func:`.mujoco_model.crane_mjcf`)."""
         m, crane = self.model, model.crane
         ground = crane.ground
         assert ground is not None

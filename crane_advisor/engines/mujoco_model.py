@@ -89,6 +89,34 @@ def rest_penetration(model: SlewModel) -> float:
     return (1.0 - d) / d * -model.gravity[2] / stiffness
 
 
+def _carrier_joints(model: SlewModel) -> str:
+    """The carrier's joints: free on rigid ground (it stands and slides on its pads' friction);
+    on elastic ground (:mod:`crane_advisor.statics.subgrade`) its heave (slide z) and its roll
+    and pitch (hinges about x, then y, through the origin at ground level), the pads held
+    horizontally and in yaw as their friction would hold them without slip: MuJoCo's soft
+    contacts soften a contact's friction rows with its normal's impedance, and on the pads'
+    springs the AT-60 (41 m / 24 m, 9 t, soft clay, 9.5 deg/s) yawed 13 deg and slid 0.26 m
+    under the drive's reaction. A rotation about a tipping line at ground level is one about
+    the parallel axis through the origin plus a heave, to first order in the tilt (second
+    order: ``d (1 - cos(phi))``, 7e-5 m across 7 m at the 0.25 deg tip-over tilt).
+
+    Parameters
+    ----------
+    model : SlewModel
+        The case's model (its crane's ground).
+
+    Returns
+    -------
+    str
+        MJCF joint elements.
+    """
+    if model.crane.ground is None:
+        return '<freejoint name="carrier"/>'
+    return ('<joint name="heave" type="slide" axis="0 0 1" damping="0" armature="0"/>'
+            '<joint name="roll" type="hinge" axis="1 0 0" damping="0" armature="0"/>'
+            '<joint name="pitch" type="hinge" axis="0 1 0" damping="0" armature="0"/>')
+
+
 def crane_mjcf(model: SlewModel) -> str:
     """The MJCF text of the crane of ``model``: ground plane, carrier on its pads, slewing
     body on the slew hinge, load on its ball joint, the slew motor.
@@ -135,9 +163,12 @@ def crane_mjcf(model: SlewModel) -> str:
         hoist_motor = '\n    <motor name="hoist" joint="hoist" gear="1"/>'
     solref = f"{_f(model.contact_time)} {_f(CONTACT_DAMPING_RATIO)}"
     solimp = f"{_f(CONTACT_IMPEDANCE)} {_f(CONTACT_IMPEDANCE)} 0.001 0.5 2"
+    # on elastic ground the pads are frictionless springs and the carrier's joints hold it where
+    # the pads' friction does (:func:`_carrier_joints`); on rigid ground it is free on friction
+    condim = 3 if crane.ground is None else 1
     pads = "\n".join(
         f'        <geom name="pad{i}" type="sphere" size="{_f(radius)}" pos="{_f(x)} {_f(y)} {_f(radius)}"'
-        f' condim="3" friction="{_f(PAD_FRICTION)} 0 0" solref="{solref}" solimp="{solimp}"/>'
+        f' condim="{condim}" friction="{_f(PAD_FRICTION)} 0 0" solref="{solref}" solimp="{solimp}"/>'
         for i, (x, y) in enumerate(crane.pads)
     )
     gravity = f"0 0 {_f(-crane.gravity)}" if model.fall_line_deg is None else _v(model.gravity)
@@ -146,10 +177,10 @@ def crane_mjcf(model: SlewModel) -> str:
   <option timestep="{_f(dt)}" gravity="{gravity}" integrator="Euler" cone="elliptic"
           solver="Newton" iterations="{SOLVER_ITERATIONS}" tolerance="{SOLVER_TOLERANCE:g}"/>
   <worldbody>
-    <geom name="ground" type="plane" size="0 0 1" condim="3" friction="{_f(PAD_FRICTION)} 0 0"
+    <geom name="ground" type="plane" size="0 0 1" condim="{condim}" friction="{_f(PAD_FRICTION)} 0 0"
           solref="{solref}" solimp="{solimp}"/>
     <body name="carrier">
-      <freejoint name="carrier"/>
+      {_carrier_joints(model)}
       <inertial pos="{_v(crane.carrier_com)}" mass="{_f(crane.carrier_mass)}"
                 diaginertia="{_v(crane.carrier_inertia)}"/>
 {pads}
