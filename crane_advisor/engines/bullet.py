@@ -178,8 +178,9 @@ class BulletWorld:
         )
         pb.changeDynamics(self.ground, -1, lateralFriction=PAD_FRICTION, restitution=0.0, physicsClientId=c)
         if crane.ground is not None:  # the pads' springs: PyBullet's soft contact, F = k x + c x'
-            pb.changeDynamics(body, -1, contactStiffness=crane.ground.stiffness_n_m, physicsClientId=c,
-                              contactDamping=crane.ground.damping_n_s_m(model.total_mass / len(pads)))
+            k = crane.ground.stiffness_n_m
+            pb.changeDynamics(body, -1, contactStiffness=k, physicsClientId=c, contactDamping=springs.bullet_damping(
+                k, crane.ground.damping_n_s_m(model.total_mass / len(pads)), model.dt))
         pb.changeDynamics(
             body, 0, localInertiaDiagonal=slew_diag, linearDamping=0.0, angularDamping=0.0,
             jointDamping=0.0, physicsClientId=c,

@@ -3,12 +3,13 @@ engines (PyBullet, MuJoCo): the step they need, where the carrier starts and how
 settles on them, the pads' heights and the carrier's rocking beyond the springs.
 
 PyBullet's pads are its soft contacts (``changeDynamics(contactStiffness=k, contactDamping=c)``
-on the carrier), MuJoCo's a direct ``solref`` (:meth:`.mujoco.MujocoWorld._springs`); in both the
-pads' forces at rest are the closed form's of a rigid carrier on linear springs with its weights'
-P-delta within 0.06 % of the mean pad force (tests/test_elastic_ground.py). The carrier starts at
-its pose at rest (:func:`rest_pose`) and settles longer (:func:`settle_s`); its recorded
-tilt is its rocking about a tipping line beyond the springs (:func:`rocking_tilt`), what the
-reduced-order engine's tilt is, not the springs' own settlement and tilt.
+on the carrier, the damping less its implicit spring's own: :func:`bullet_damping`), MuJoCo's
+a direct ``solref`` (:meth:`.mujoco.MujocoWorld._springs`); in both the pads' forces at rest
+are the closed form's of a rigid carrier on linear springs with its weights' P-delta within
+0.06 % of the mean pad force (tests/test_elastic_ground.py). The carrier starts at its pose at
+rest (:func:`rest_pose`) and settles longer (:func:`settle_s`); its recorded tilt is its
+rocking about a tipping line beyond the springs (:func:`rocking_tilt`), what the reduced-order
+engine's tilt is, not the springs' own settlement and tilt.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from crane_advisor.statics.crane import Crane
 from crane_advisor.statics.subgrade import DAMPING_RATIO
 
 __all__ = ["SPRING_STEP_LIMIT", "check_resolved", "rest_pose", "plumb", "settle_s", "pad_heights",
-           "rocking_tilt"]
+           "rocking_tilt", "bullet_damping"]
 
 
 #: The largest ``omega dt`` of the carrier's bounce on its pads' springs the whole-crane engines
@@ -40,6 +41,37 @@ def _bounce(model: SlewModel) -> float:
     assert crane.ground is not None
     mass = crane.carrier_mass + crane.superstructure_mass + model.pose.mass + model.load
     return math.sqrt(len(crane.pads) * crane.ground.stiffness_n_m / mass)
+
+
+def bullet_damping(stiffness: float, damping: float, dt: float) -> float:
+    """PyBullet's ``contactDamping`` (N s/m) for a pad's spring ``stiffness`` (N/m) and damper
+    ``damping`` (N s/m) at the step ``dt`` (s): its soft contact is implicit in the spring, the
+    force at the step's end ``-k x_(n+1) = -k x_n - k dt v_(n+1)``, which adds ``k dt`` of
+    damping (``omega dt / 2`` of critical; a 10 kg body on a 10 kN/m contact at 1/240 s damped
+    at 0.164 of critical for the 0.1 asked), so it is given ``c - k dt`` (measured: 0.0993).
+    Where that is not positive (``omega dt`` above twice the damping ratio) the least PyBullet
+    takes, 1e-3 ``c``: the springs then damp at ``k dt``, more than asked.
+
+    Parameters
+    ----------
+    stiffness : float
+        k, N/m.
+    damping : float
+        c, N s/m.
+    dt : float
+        s.
+
+    Returns
+    -------
+    float
+        N s/m.
+
+    Examples
+    --------
+    >>> bullet_damping(1e4, 200.0, 1e-2), bullet_damping(1e4, 50.0, 1e-2)
+    (100.0, 0.05)
+    """
+    return max(damping - stiffness * dt, 1e-3 * damping)
 
 
 def check_resolved(model: SlewModel, engine: str) -> None:
