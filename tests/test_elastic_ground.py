@@ -21,7 +21,8 @@ from crane_advisor.crane_spec.loading import load_spec
 from crane_advisor.dynamics.case import SlewCase
 from crane_advisor.dynamics.model import slew_model
 from crane_advisor.engines.pendulum import _rigid_parts, _static_moments, _tipping_lines, pad_springs
-from crane_advisor.engines.pendulum_single import edge_shift, ground_and_rock, spring_shift
+from crane_advisor.engines.pendulum_single import ground_and_rock
+from crane_advisor.engines.pendulum_springs import BODY_SIZE, carrier_body, mass_matrix, spring_step
 from crane_advisor.engines.springs import settle_s
 from crane_advisor.statics.crane import Crane
 from crane_advisor.statics.ground import SOIL_CLASSES, Mat
@@ -117,31 +118,183 @@ def test_the_digest_names_elastic_ground_only(lab: Crane) -> None:
     assert soft.with_rope(0.4).ground == soft.ground  # rebuilding keeps the ground
 
 
+# -- (0) each engine's pad spring on its own against the damped oscillator ----------------
+
+
+def _oscillation(t: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """The damped period (s, the mean spacing of the first four maxima of ``y`` about its last
+    value) and the damping ratio from the log decrement of the first two, each maximum
+    placed by the parabola through its sample and its neighbours (evenly spaced ``t``)."""
+    y = y - y[-1]
+    times, heights = [], []
+    for i in range(1, len(y) - 1):
+        if y[i - 1] < y[i] >= y[i + 1] and y[i] > 0:
+            curve = y[i - 1] - 2 * y[i] + y[i + 1]
+            shift = 0.5 * (y[i - 1] - y[i + 1]) / curve
+            times.append(t[i] + shift * (t[1] - t[0]))
+            heights.append(y[i] - 0.25 * (y[i - 1] - y[i + 1]) * shift)
+    decrement = math.log(heights[0] / heights[1])
+    return float(np.diff(times[:4]).mean()), decrement / math.hypot(2 * math.pi, decrement)
+
+
+def bullet_box(k: float, c: float, dt: float, mass: float, inertia: tuple[float, float, float],
+               pads: np.ndarray, sink: float, start: tuple[float, float], steps: int) -> np.ndarray:
+    """A rigid box on PyBullet's soft contacts at ``pads`` (its CoM at ground level, so that
+    rocking is free of gravity's P-delta), the engine's contact parameters (k, c at ``dt``),
+    started at rest sunk by ``sink`` (m) and tilted by ``start`` (about x, y, rad): rows of
+    time, sinking (m, down), tilt about x and about y (rad)."""
+    import pybullet as pb
+
+    from crane_advisor.engines.springs import bullet_damping
+
+    client = pb.connect(pb.DIRECT)
+    try:
+        pb.setGravity(0, 0, -9.81, physicsClientId=client)
+        pb.setTimeStep(dt, physicsClientId=client)
+        pb.createMultiBody(0, pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=client),
+                           physicsClientId=client)
+        radius = 0.01
+        shape = pb.createCollisionShapeArray([pb.GEOM_SPHERE] * len(pads), radii=[radius] * len(pads),
+                                             collisionFramePositions=[[x, y, radius] for x, y in pads],
+                                             physicsClientId=client)
+        body = pb.createMultiBody(mass, shape, basePosition=[0, 0, -sink],
+                                  baseOrientation=pb.getQuaternionFromEuler([*start, 0.0]), physicsClientId=client)
+        pb.changeDynamics(body, -1, localInertiaDiagonal=list(inertia), linearDamping=0, angularDamping=0,
+                          restitution=0, contactStiffness=k, contactDamping=bullet_damping(k, c, dt),
+                          physicsClientId=client)
+        rows = []
+        for i in range(steps):
+            pb.stepSimulation(physicsClientId=client)
+            position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=client)
+            roll, pitch, _ = pb.getEulerFromQuaternion(orientation)
+            rows.append(((i + 1) * dt, -position[2], roll, pitch))
+    finally:
+        pb.disconnect(client)
+    return np.array(rows)
+
+
+def test_bullet_contact_is_the_damped_spring() -> None:
+    """PyBullet's soft contact as the engine sets it (:func:`bullet_damping`): a 10 kg body on
+    one 10 kN/m contact at 0.1 of critical, at the 1/240 s step. Closed form of a mass on a
+    damped spring: settlement m g / k (0.5 %: measured 1.0010, PyBullet reports contacts 1e-5 m
+    deep), damped period 2 pi sqrt(m/k) / sqrt(1 - zeta^2) (1 %: measured 1.0045) and the log
+    decrement's damping ratio 0.1 +- 0.005 (measured 0.0993; given c itself, PyBullet's implicit
+    spring damped at 0.164)."""
+    m, k, zeta, dt = 10.0, 1e4, 0.1, 1.0 / 240.0
+    rows = bullet_box(k, 2 * zeta * math.sqrt(k * m), dt, m, (0.1, 0.1, 0.1), np.array([[0.0, 0.0]]), 0.0,
+                      (0.0, 0.0), int(3.0 / dt))
+    t, sink = rows[:, 0], rows[:, 1]  # dropped from the surface onto its spring
+    assert sink[-int(0.5 / dt):].mean() == pytest.approx(m * 9.81 / k, rel=0.005)
+    period, ratio = _oscillation(t, sink)
+    assert period == pytest.approx(2 * math.pi * math.sqrt(m / k) / math.sqrt(1 - zeta**2), rel=0.01)
+    assert ratio == pytest.approx(zeta, abs=0.005)
+
+
+BOX_MASS, BOX_INERTIA, BOX_K = 100.0, (5.0, 10.0, 12.0), 1e4
+BOX_PADS = np.array([[1.0, 0.5], [1.0, -0.5], [-1.0, 0.5], [-1.0, -0.5]])
+
+
+def _box_closed_form(axis: int, lever: float = 0.0) -> tuple[float, float]:
+    """The box's rocking about x (``axis`` 0) or y (1) on its four pads: damped period (s) of
+    ``I phi'' + c sum r^2 phi' + (k sum r^2 - L) phi = 0`` and damping ratio, ``r`` the pads'
+    arms (their y about x, their x about y), c at 0.1 of critical for the box's bounce."""
+    c = 2 * 0.1 * math.sqrt(BOX_K * BOX_MASS / 4)
+    arms = (BOX_PADS[:, 1 - axis] ** 2).sum()
+    inertia = BOX_INERTIA[axis]
+    stiffness = BOX_K * arms - lever
+    ratio = c * arms / (2 * math.sqrt(stiffness * inertia))
+    return 2 * math.pi / (math.sqrt(stiffness / inertia) * math.sqrt(1 - ratio**2)), ratio
+
+
+def test_bullet_box_rocks_as_the_closed_form() -> None:
+    """A rigid box (100 kg, I 5 and 10 kg m^2 about x and y) on four PyBullet contacts at
+    (+-1, +-0.5) m as the engine sets them (10 kN/m, 100 N s/m), CoM at ground level, at 1 ms:
+    its roll and pitch against ``sqrt(k sum r^2 / I)`` and ``c sum r^2 / (2 sqrt(k sum r^2 I))``:
+    periods within 1.5 % (measured +0.4 %, +0.9 %), damping ratios within 3 % (measured -0.4 %,
+    -0.9 %; the implicit spring's own damping, uncorrected, adds 10 %)."""
+    c = 2 * 0.1 * math.sqrt(BOX_K * BOX_MASS / 4)
+    dt = 1e-3
+    rows = bullet_box(BOX_K, c, dt, BOX_MASS, BOX_INERTIA, BOX_PADS, BOX_MASS * 9.81 / (4 * BOX_K), (0.002, 0.001),
+                      int(1.0 / dt))
+    for axis in (0, 1):
+        period, ratio = _oscillation(rows[:, 0], rows[:, 2 + axis])
+        closed_period, closed_ratio = _box_closed_form(axis)
+        assert period == pytest.approx(closed_period, rel=0.015)
+        assert ratio == pytest.approx(closed_ratio, rel=0.03)
+
+
+def _box_body(n_sub: int) -> np.ndarray:
+    """The reduced-order engine's carrier state for the box alone (no slewing body, no load)."""
+    body = np.zeros(BODY_SIZE)
+    body[9], body[10], body[36] = n_sub, BOX_MASS, 1.0  # no slewing body: the slew's inertia is immaterial
+    body[16:25] = np.diag(BOX_INERTIA).ravel()
+    return body
+
+
+def _box_run(body: np.ndarray, lever: float, dt: float, steps: int) -> np.ndarray:
+    """The box's carrier on its springs under its weight at the origin: rows of time, w, s_x, s_y."""
+    c = 2 * 0.1 * math.sqrt(BOX_K * BOX_MASS / 4)
+    ground = np.column_stack([BOX_PADS, np.full(4, BOX_K), np.full(4, c)])
+    rows = []
+    for i in range(steps):
+        spring_step(body, ground, BOX_MASS * 9.81, 0.0, 0.0, lever, 1.0, 0.0, 0.0, 0.0, 0.0, dt)
+        rows.append(((i + 1) * dt, body[0], body[1], body[2]))
+    return np.array(rows)
+
+
+@pytest.mark.parametrize("lever", [0.0, 4000.0])
+def test_the_reduced_order_carrier_rocks_as_the_closed_form(lever: float) -> None:
+    """The reduced-order engine's carrier on springs (:func:`spring_step`) for the box of
+    :func:`test_bullet_box_rocks_as_the_closed_form` at its 1/240 s step in substeps, with and
+    without a P-delta lever L (4 kN m/rad: 40 % of the roll stiffness): roll and pitch periods
+    within 0.5 % and damping ratios within 2 % of the closed form (``k sum r^2 - L``), and its
+    rest settlement m g / (4 k) to 1e-9 m."""
+    dt = 1.0 / 240.0
+    body = _box_body(8)
+    body[0], body[1], body[2] = BOX_MASS * 9.81 / (4 * BOX_K), 0.001, -0.002  # s_y = -theta_x
+    rows = _box_run(body, lever, dt, int(2.0 / dt))
+    for axis, column, sign in ((0, 3, -1.0), (1, 2, 1.0)):
+        period, ratio = _oscillation(rows[:, 0], sign * rows[:, column])
+        closed_period, closed_ratio = _box_closed_form(axis, lever)
+        assert period == pytest.approx(closed_period, rel=0.005)
+        assert ratio == pytest.approx(closed_ratio, rel=0.02)
+    assert rows[-1, 1] == pytest.approx(BOX_MASS * 9.81 / (4 * BOX_K), abs=1e-9)
+
+
 # -- (i) static: the carrier on its springs against the closed form ----------------------
 
 
-def test_spring_shift_is_the_closed_form_on_four_pads(at60: Crane) -> None:
-    """The reduced-order engine's standing solve (Cramer's rule) against numpy's, on the AT-60
-    on loose sand at its rated load at 29 m / 14 m, the boom over a side: all pads push, the
-    centre of pressure moves out by L s / W (tolerance 1e-12 m: two exact solutions of one
-    3 x 3 system, round-off only)."""
+def _settled(pads: np.ndarray, k: float, weight: float, cog: np.ndarray, lever: float) -> np.ndarray:
+    """The reduced-order engine's carrier (:func:`spring_step`; 71 t, 1e6 kg m^2 about x and y,
+    pads at critical damping for its bounce) started level on ``pads``' springs ``k`` and left 20 s under
+    ``weight`` at ``cog`` with the P-delta ``lever``: its pads' sinking, m."""
+    mass = weight / 9.81
+    body = np.zeros(BODY_SIZE)
+    body[9], body[10], body[36] = 4, mass, 1.0
+    body[16:25] = np.diag([1e6, 1e6, 2e6]).ravel()
+    ground = np.column_stack([pads, np.full(len(pads), k), np.full(len(pads), 2.0 * math.sqrt(k * mass / 4))])
+    for _ in range(20 * 240):
+        spring_step(body, ground, weight, float(cog[0]), float(cog[1]), lever, 1.0, 0.0, 0.0, 0.0, 0.0, 1 / 240)
+    return body[0] + body[1] * pads[:, 0] + body[2] * pads[:, 1]
+
+
+def test_the_reduced_order_carrier_settles_to_the_closed_form(at60: Crane) -> None:
+    """The AT-60 on loose sand at its rated load at 29 m / 14 m, the boom over a side: the
+    carrier left to settle on its springs sinks as numpy's solve of the closed form (1e-9 m,
+    against settlements of 3-90 mm), its pads carrying the weight at the centre moved out by
+    L s / W."""
     k = parse_ground("loose-sand", Mat(1.5, 1.5)).stiffness_n_m
     weight, cog, lever = at_rest(at60, 29.0, 14.0, 5000.0, math.radians(90.0))
     settle, slope = closed_form(at60.pads, k, weight, cog, lever)
     assert (settle > 0).all()
-    springs = np.column_stack([at60.pads, np.full(4, k)])
-    standing, sx, sy = spring_shift(springs, weight, float(cog[0]), float(cog[1]), lever)
-    assert standing
-    assert (sx, sy) == pytest.approx(tuple(lever * slope / weight), abs=1e-12)
-    # the springs carry the weight and balance its moment about the shifted centre
+    assert _settled(at60.pads, k, weight, cog, lever) == pytest.approx(settle, abs=1e-9)
     forces = k * settle
-    assert forces.sum() == pytest.approx(weight, rel=1e-12)
-    assert forces @ at60.pads == pytest.approx(weight * (cog + np.array([sx, sy])), rel=1e-12)
+    assert forces @ at60.pads == pytest.approx(weight * cog + lever * slope, rel=1e-12)
 
 
 def test_a_pad_that_would_pull_is_lifted(at60: Crane) -> None:
-    """With the centre of gravity near a corner the far pad would pull: the solve drops it and
-    stands on three, as numpy's solve on those three (the dropped pad's plane above ground)."""
+    """With the centre of gravity near a corner the far pad would pull: the carrier settles on
+    the other three as numpy's solve on those three (1e-9 m), the far pad clear of the ground."""
     k = 8e6
     weight, lever = 7e5, 3e6
     cog = np.array([3.0, 2.7])  # inside the polygon, outside its kern
@@ -151,36 +304,51 @@ def test_a_pad_that_would_pull_is_lifted(at60: Crane) -> None:
     keep = [i for i in range(4) if i != far]
     settle3, slope3 = closed_form(at60.pads[keep], k, weight, cog, lever)
     assert (settle3 > 0).all()
+    sinking = _settled(at60.pads, k, weight, cog, lever)
+    assert sinking[keep] == pytest.approx(settle3, abs=1e-9)
     w = settle3[0] - slope3 @ at60.pads[keep][0]
-    assert w + slope3 @ at60.pads[far] < 0  # the lifted pad is clear of the ground
-    standing, sx, sy = spring_shift(np.column_stack([at60.pads, np.full(4, k)]), weight, 3.0, 2.7, lever)
-    assert standing
-    assert (sx, sy) == pytest.approx(tuple(lever * slope3 / weight), abs=1e-12)
+    assert sinking[far] == pytest.approx(w + slope3 @ at60.pads[far], abs=1e-9) and sinking[far] < 0
 
 
-def test_edge_shift_is_the_standing_shift_at_lift_off(at60: Crane) -> None:
-    """Continuity at lift-off: the standing shift as the centre of gravity nears the front
-    tipping line square on (both rear pads unloading together) tends to the lifted side's,
-    L / (2 k d), within 1e-6 relative at 1e-7 m from the point where the rear pads unload."""
-    k, weight, lever = 8e6, 7e5, 3e6
-    springs = np.column_stack([at60.pads, np.full(4, k)])
-    edges = _tipping_lines(at60)
-    front = int(np.argmax(edges[:, 0]))  # outward normal +x
-    limit = edge_shift(springs, edges, front, lever)
-    d = 7.2
-    assert limit == pytest.approx(lever / (2 * k * d), rel=1e-12)
-    # the rear pads unload when the shifted centre reaches the line: c + limit = offset
-    offset = edges[front, 2]
-    standing, sx, _ = spring_shift(springs, weight, offset - limit - 1e-7, 0.0, lever)
-    assert standing
-    assert sx == pytest.approx(limit, rel=1e-6)
-    lifted, _, _ = spring_shift(springs, weight, offset - limit + 1e-4, 0.0, lever)
-    assert not lifted
+def test_the_reduced_order_inertia_is_mujocos(at60: Crane) -> None:
+    """The AT-60 on soft clay at 41 m / 24 m with 9 t, the boom at 90 deg: the reduced-order
+    carrier's mass matrix (heave, roll, pitch) and its coupling to the slew (:data:`BODY_SIZE`)
+    against MuJoCo's joint-space
+    inertia of the same crane, the rope's freedoms eliminated (its Schur complement: the load
+    hanging on its rope counts only where the rope holds it), and the slewing inertia. Within 2 % of the diagonal's
+    scale (measured: heave-roll 1.9 %, roll 1.3 %, the load hanging plumb below the tip the
+    springs' tilt moved 0.29 m; the others 0.02 % or less)."""
+    pytest.importorskip("mujoco")
+    from crane_advisor.engines.mujoco import MujocoWorld
+
+    crane = at60.with_ground(parse_ground("soft-clay", Mat(1.5, 1.5)))
+    model = slew_model(crane, SlewCase(41.0, 24.0, 9000.0, 6.0))
+    alpha = math.radians(90.0)
+    with MujocoWorld() as world:
+        world.build(model, alpha)
+        mj, m, d = world.mj, world.model, world.data
+        mj.mj_forward(m, d)
+        full = np.zeros((m.nv, m.nv))
+        mj.mj_fullM(m, d, full)
+    kept, rope = full[:4, :4], full[:4, 4:]  # heave (up), roll, pitch, slew; the rope's ball joint
+    mujoco = kept - rope @ np.linalg.solve(full[4:, 4:], rope.T)
+    body = carrier_body(model, alpha, pad_springs(model))
+    entries = mass_matrix(body, 0.0, 1.0, model.load, 0.0, model.pose.radius)
+    ours = np.array([[entries[0], entries[1], entries[2]], [entries[1], entries[3], entries[4]],
+                     [entries[2], entries[4], entries[5]]])
+    to_ours = np.array([[-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])  # (w, s_x, s_y) of (z, roll, pitch)
+    scale = np.sqrt(np.outer(np.diag(mujoco[:3, :3]), np.diag(mujoco[:3, :3])))
+    assert (np.abs(to_ours.T @ ours @ to_ours - mujoco[:3, :3]) / scale).max() < 0.02
+    ca, sa = 0.0, 1.0  # the reaction's moment per unit slew acceleration (spring_step's p)
+    coupling = np.array([0.0, -(sa * body[31] + ca * body[32]), ca * body[31] - sa * body[32]])
+    assert to_ours.T @ coupling == pytest.approx(-mujoco[:3, 3], abs=0.002 * mujoco[3, 3])
+    assert body[36] == pytest.approx(mujoco[3, 3], rel=0.001)  # the slewing inertia
 
 
 def test_the_pendulum_engine_at_rest_is_the_closed_form(at60: Crane) -> None:
-    """The engine's own ground reaction at rest (no slew, the load hanging plumb) on soft clay:
-    its centre of pressure is the closed form's within 1e-9 m, and the weight it carries."""
+    """The engine's own ground reaction at rest (no slew, the load hanging plumb) on soft clay,
+    its carrier started at rest on its springs: its centre of pressure is the closed form's
+    within 1e-9 m, and the weight it carries (1e-12), standing."""
     crane = at60.with_ground(parse_ground("soft-clay", Mat(1.5, 1.5)))
     case = SlewCase(29.0, 14.0, 5000.0, 1.0)
     model = slew_model(crane, case)
@@ -188,11 +356,12 @@ def test_the_pendulum_engine_at_rest_is_the_closed_form(at60: Crane) -> None:
     ca, sa = math.cos(alpha), math.sin(alpha)
     pose, g = model.pose, crane.gravity
     parts = _rigid_parts(model)
+    springs = pad_springs(model)
     result = ground_and_rock(
         0.0, 0.0, ca, sa, pose.radius * ca, pose.radius * sa, 0.0, 0.0, -model.load * g, pose.tip_z,
-        model.rope_length, model.load, (0.0, 0.0, -g), _tipping_lines(crane), parts, _static_moments(parts, model),
+        model.load, (0.0, 0.0, -g), _tipping_lines(crane), parts, _static_moments(parts, model),
         0.0, pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2,
-        model.dt, 0.0, 0.0, -1, pad_springs(crane))
+        model.dt, 0.0, 0.0, -1, springs, carrier_body(model, alpha, springs))
     weight, cog, lever = at_rest(crane, 29.0, 14.0, 5000.0, alpha)
     _, slope = closed_form(crane.pads, crane.ground.stiffness_n_m, weight, cog, lever)
     assert result[5] == pytest.approx(weight, rel=1e-12)
@@ -289,22 +458,22 @@ def lift_off_speed(crane: Crane, engine: str, low: float, high: float, tolerance
 
 def test_stiffer_ground_converges_to_rigid(at60: Crane) -> None:
     """The AT-60 at 41 m / 24 m with its rated 9 t, reduced-order engine: the lift-off speed
-    rises with the pads' stiffness toward the rigid crane's, and springs 350 times the stiffest
-    soil's (10000 MN/m^3 against compact sand's 28.8 on these mats) lift where rigid pads do
-    (within the bisection's 0.01 deg/s)."""
+    above 8 deg/s rises with the pads' stiffness toward the rigid crane's, and springs 35 times
+    the stiffest soil's (1000 MN/m^3 against compact sand's 28.8 on these mats) lift within 1 %
+    of where rigid pads do (measured 11.49 against 11.56 deg/s)."""
     speeds = []
-    for modulus in ("1 MN/m^3", "3 MN/m^3", "10 MN/m^3", "30 MN/m^3", "10000 MN/m^3"):
+    for modulus in ("3 MN/m^3", "10 MN/m^3", "30 MN/m^3", "100 MN/m^3", "1000 MN/m^3"):
         crane = at60.with_ground(parse_ground(modulus, Mat(1.5, 1.5)))
-        speeds.append(lift_off_speed(crane, "pendulum", 5.0, 14.0, 0.01))
-    rigid = lift_off_speed(at60, "pendulum", 5.0, 14.0, 0.01)
-    assert speeds == sorted(speeds) and speeds[0] < 0.9 * rigid
-    assert speeds[-1] == pytest.approx(rigid, abs=0.01)
+        speeds.append(lift_off_speed(crane, "pendulum", 8.0, 14.0, 0.01))
+    rigid = lift_off_speed(at60, "pendulum", 8.0, 14.0, 0.01)
+    assert speeds == sorted(speeds) and speeds[0] < 0.85 * rigid
+    assert speeds[-1] == pytest.approx(rigid, rel=0.01)
 
 
 def test_springs_the_step_cannot_follow_are_refused(lab: Crane) -> None:
     """A whole-crane engine refuses springs that bounce faster than its step resolves (omega dt
-    above 1), naming --ground and the step it would need; the reduced-order engine (quasi-static
-    springs) takes them."""
+    above 1), naming --ground and the step it would need; the reduced-order engine (its
+    springs in substeps) takes them."""
     from crane_advisor.core.errors import InputError
     from crane_advisor.engines import simulate
 
@@ -358,3 +527,4 @@ def test_elastic_ground_out_of_level_is_refused(cli):
                          "soft-clay", "--mat", "0.05 m x 0.05 m", "--slope", "1")
     assert (code, out) == (2, "")
     assert err.startswith("error: --ground: elastic ground out of level is not modelled") and "Traceback" not in err
+

@@ -10,9 +10,10 @@ Three independent models of the same slew (see their modules):
   MuJoCo multibody on its outrigger pads, built separately (optional: ``pip install
   crane-advisor[mujoco]``; without it ``--engine mujoco`` is an InputError saying so).
 
-Their parts: :mod:`.pendulum_single` and :mod:`.pendulum_double` (the reduced-order
-engine's numba kernels), :mod:`.mujoco_model` (the MJCF), :mod:`.shared` (what the two
-whole-crane engines share: the slewing body's inertia, the load's size, their trace),
+Their parts: :mod:`.pendulum_single`, :mod:`.pendulum_double` and :mod:`.pendulum_springs` (the
+reduced-order engine's numba kernels; the last its carrier on elastic ground),
+:mod:`.mujoco_model` (the MJCF), :mod:`.shared` (what the two whole-crane engines share: the
+slewing body's inertia, the load's size, their trace),
 :mod:`.springs` (elastic ground's pads in them) and :mod:`.pybullet_loader` (pybullet,
 imported without its banner).
 

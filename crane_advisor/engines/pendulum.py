@@ -65,20 +65,18 @@ Physics, per step dt:
   (:func:`~crane_advisor.engines.pendulum_single.rocking`). Standing, every added term is an
   exact zero: the same numbers. (Without it the LTM 1050-3.1's tip-over at 11.4 m / 7 m came
   5.7 % below PyBullet's and MuJoCo's, with it 2.4 %.)
-* elastic ground (:mod:`crane_advisor.statics.subgrade`: each pad a spring k = k_s A): the
-  carrier, rigid, stands on the pads' springs; quasi-statically (the springs' bounce, some
-  10 Hz on the AT-60 on sand, is far faster than the swing) it tilts by the slope s that
-  balances the reaction's moment about the pads, sum k_i delta_i r_i = W c + s sum W_j z_j,
-  the tilt moving every weight W_j at height z_j by z_j s (P-delta; the load, which follows
-  the slow tilt below the tip, at the tip's height), with the pads that would
-  pull lifted (:func:`~crane_advisor.engines.pendulum_single.spring_shift`). The centre of
-  pressure moves out by s sum W_j z_j / W: the margin is the shifted one's. A side has lifted
-  when no three pads push; it then rocks about the tipping line as on rigid ground, its
-  centre of pressure shifted by the side's own settlement across the polygon
-  (:func:`~crane_advisor.engines.pendulum_single.edge_shift`, continuous with the standing
-  shift at lift-off). The tilt recorded is the rocking's, as on rigid ground (the tip-over
-  threshold counts the lifted pads' clearance, not the springs' settlement). On rigid ground
-  (no springs) every added term is skipped: the same numbers.
+* elastic ground (:mod:`crane_advisor.statics.subgrade`: each pad a damped spring k = k_s A):
+  the crane's rigid body (carrier, superstructure, boom) heaves, rolls and pitches on the pads'
+  springs (:mod:`~crane_advisor.engines.pendulum_springs`), driven by the ground reaction the
+  rigid crane would need, with the weights' P-delta; the pads' forces are the reaction (a pad
+  that would pull lifts), the tilt recorded is the rocking beyond the springs (the lifted pads'
+  clearance, as on rigid ground), the boom tip moves with the tilt (the load hangs below it)
+  and the drive meets the weights' torque about the tilted slew axis and the carrier's
+  reaction through the slewing body's products of inertia. Started at rest on the springs
+  (the closed form of a rigid carrier on linear springs). Quasi-static springs missed the
+  carrier's rocking (some 2-3 Hz on the AT-60 on soft clay, its tall boom's inertia about the
+  pads): lift-off on soft clay 10.29 deg/s against the whole-crane engines' 2.59 (docs/models.md).
+  On rigid ground (no springs) every added term is skipped: the same numbers.
 """
 
 from __future__ import annotations
@@ -100,6 +98,7 @@ from crane_advisor.dynamics.result import SlewResult, Trace, summarize, swing_co
 from crane_advisor.dynamics.steps import Steps
 from crane_advisor.engines.pendulum_double import integrate_double
 from crane_advisor.engines.pendulum_single import integrate_single
+from crane_advisor.engines.pendulum_springs import carrier_body
 from crane_advisor.statics.crane import Crane
 
 __all__ = ["PendulumModel", "open_simulator", "simulate_pendulum", "pad_springs", "simulated_fall_line"]
@@ -191,7 +190,8 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
     parts = _rigid_parts(model)
     static = _static_moments(parts, model)
     edges = _tipping_lines(crane)
-    springs = pad_springs(crane)
+    springs = pad_springs(model)
+    body = carrier_body(model, start, springs)
     pose = model.pose
     # boom rod's product of inertia in the slewing frame (x along the boom, z up)
     product_xz = -pose.mass * pose.length**2 / 12.0 * math.cos(pose.elevation) * math.sin(pose.elevation)
@@ -202,7 +202,7 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
             model.load, model.gravity, model.slew_inertia, model.max_torque, edges, parts, static,
             product_xz, math.radians(TIP_TILT_DEG), case.stop_on_tip, model.wind_force / model.load,
             model.ramp * model.dt, pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation),
-            0.5 * crane.drive.inertia_kg_m2, model.hoist_rate, springs, out,
+            0.5 * crane.drive.inertia_kg_m2, model.hoist_rate, springs, body, out,
         )
     else:
         out = np.empty((n_total, 17))
@@ -212,7 +212,7 @@ def simulate_pendulum(crane: Crane, case: SlewCase, keep_trace: bool = False) ->
             model.max_torque, edges, parts, static, product_xz, math.radians(TIP_TILT_DEG),
             case.stop_on_tip, model.wind_force / model.payload, model.ramp * model.dt,
             pose.mass * pose.length**2 / 12.0, math.cos(pose.elevation), 0.5 * crane.drive.inertia_kg_m2, springs,
-            out,
+            body, out,
         )
     steps = _steps(out[:n])
     if not keep_trace:
@@ -317,31 +317,35 @@ def _select(out: np.ndarray, n: int, tip_index: int, every: int) -> tuple[int, i
     return rows, tip_index
 
 
-def pad_springs(crane: Crane) -> np.ndarray:
-    """The pads' springs of ``crane`` as the ground reaction reads them, one row each: x, y (m)
-    and k (N/m, :attr:`~crane_advisor.statics.subgrade.PadGround.stiffness_n_m`); no rows on
-    rigid ground (``crane.ground`` None).
+def pad_springs(model: SlewModel) -> np.ndarray:
+    """The pads' springs of ``model``'s crane as the ground reaction reads them, one row each:
+    x, y (m), k (N/m, :attr:`~crane_advisor.statics.subgrade.PadGround.stiffness_n_m`) and c
+    (N s/m, :meth:`~crane_advisor.statics.subgrade.PadGround.damping_n_s_m` for the crane's
+    mass over its pads, as the whole-crane engines take it); no rows on rigid ground
+    (``crane.ground`` None).
 
     Parameters
     ----------
-    crane : Crane
-        The crane.
+    model : SlewModel
+        The slew's model.
 
     Returns
     -------
     numpy.ndarray
-        (n, 3): x, y m, k N/m.
+        (n, 4): x, y m, k N/m, c N s/m.
 
     Examples
     --------
     >>> from crane_advisor.crane_spec.loading import load_spec
-    >>> pad_springs(Crane.from_spec(load_spec("crane_specs/lab-crane.yaml"))).shape
-    (0, 3)
+    >>> crane = Crane.from_spec(load_spec("crane_specs/lab-crane.yaml"))
+    >>> pad_springs(slew_model(crane, SlewCase(0.9144, 0.7, 0.5, 10.0))).shape
+    (0, 4)
     """
-    if crane.ground is None:
-        return np.empty((0, 3))
-    pads = crane.pads
-    return np.column_stack([pads, np.full(len(pads), crane.ground.stiffness_n_m)])
+    ground, pads = model.crane.ground, model.crane.pads
+    if ground is None:
+        return np.empty((0, 4))
+    return np.column_stack([pads, np.full(len(pads), ground.stiffness_n_m),
+                            np.full(len(pads), ground.damping_n_s_m(model.total_mass / len(pads)))])
 
 
 def _tipping_lines(crane: Crane) -> np.ndarray:

@@ -12,6 +12,7 @@ import numba
 import numpy as np
 
 from crane_advisor.engines.pendulum_single import ground_and_rock, record_row, rocking
+from crane_advisor.engines.pendulum_springs import spring_rocking
 
 
 @numba.njit(cache=True)
@@ -19,12 +20,14 @@ def integrate_double(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
                      radius: float, height: float, rope: float, rigging: float, hook: float, payload: float,
                      gravity: tuple, inertia: float, tau_max: float, edges: np.ndarray, parts: tuple, static: tuple,
                      product_xz: float, tip_tilt: float, stop_on_tip: bool, wind: float, ramp_step: float, rod: float,
-                     cos_elevation: float, disc: float, ground: np.ndarray, out: np.ndarray) -> tuple[int, int]:
+                     cos_elevation: float, disc: float, ground: np.ndarray, body: np.ndarray,
+                     out: np.ndarray) -> tuple[int, int]:
     """:func:`integrate_single` for a hook block on the rope with the payload on its rigging
     (module docstring): the same drive and position loop, ground reaction and rocking, fed by
     the rope's tension; ``wind`` is the payload's wind acceleration, m/s^2. ``out`` rows are
     :func:`integrate_single`'s, with the rigging vector (hook -> payload, m) in columns 14-16;
-    ``gravity`` is ``(g_x, g_y, g_z)`` in the carrier frame, m/s^2."""
+    ``gravity`` is ``(g_x, g_y, g_z)`` in the carrier frame, m/s^2; ``ground`` and ``body`` the
+    pads' springs and the carrier's state on them, as there."""
     n_total = rates.shape[0]
     gx, gy, gz = gravity
     arm = parts[1][0] * parts[1][1] + parts[2][0] * parts[2][1]  # the slewing parts' moment along the boom, kg m
@@ -49,6 +52,12 @@ def integrate_double(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
         dx, dy = gx + wind * ca, gy + wind * sa
         scale = rigging / math.sqrt(dx * dx + dy * dy + gz * gz)
         y[6], y[7], y[8] = y[0] + dx * scale, y[1] + dy * scale, y[2] + gz * scale
+    elastic = ground.shape[0] > 0
+    if elastic:  # plumb below the tip of the carrier at rest on its springs
+        for i in (0, 6):
+            y[i] += height * body[1]
+            y[i + 1] += height * body[2]
+    hanging = -load * gravity[2]  # the rope's vertical pull on the tip, N
     phi = 0.0
     phi_dot = 0.0
     phi_ddot = 0.0
@@ -57,7 +66,10 @@ def integrate_double(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
     n = 0
     for k in range(n_total):
         target = min(max(rates[k] + gain * (angle_ref[k] - alpha), -cap), cap)
-        rock, rock_torque = rocking(edges, edge, height, phi, phi_dot, phi_ddot, ca, sa, gravity[2], arm, arm_z)
+        if elastic:
+            rock, rock_torque = spring_rocking(body, height, ca, sa, gravity[2], arm, radius, hanging)
+        else:
+            rock, rock_torque = rocking(edges, edge, height, phi, phi_dot, phi_ddot, ca, sa, gravity[2], arm, arm_z)
         alpha, omega, tau, acc = _advance_double(y, alpha, omega, target, dt, radius, height, rope, rigging,
                                                  hook, payload, gravity, arm, inertia, tau_max, wind, ramp_step,
                                                  rock, rock_torque)
@@ -72,8 +84,12 @@ def integrate_double(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
         was = phi_dot
         phi, phi_dot, edge, margin, stability, weight, copx, copy = ground_and_rock(
             omega, acc, ca, sa, qx, qy, mu1 * r1x, mu1 * r1y, mu1 * r1z, height, load, gravity, edges, parts,
-            static, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge, ground)
+            static, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge, ground, body)
         phi_ddot = (phi_dot - was) / dt
+        hanging = -mu1 * r1z
+        if elastic:  # the slew the carrier's motion added (pendulum_springs.spring_step)
+            alpha, omega = alpha + body[34], omega + body[35]
+            ca, sa = math.cos(alpha), math.sin(alpha)
 
         record_row(out, n, (k + 1) * dt, alpha, omega, r1x, r1y, r1z, phi, margin, stability, tau, weight, copx, copy)
         out[n, 13] = mu1 * (r1y * ca - r1x * sa)  # the rope's pull on the tip across the boom

@@ -11,6 +11,8 @@ import math
 import numba
 import numpy as np
 
+from crane_advisor.engines.pendulum_springs import spring_rocking, spring_step, spring_tilt
+
 __all__ = ["step_drive_and_load"]
 
 
@@ -19,7 +21,7 @@ def integrate_single(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
                      radius: float, height: float, rope: float, load: float, gravity: tuple, inertia: float,
                      tau_max: float, edges: np.ndarray, parts: tuple, static: tuple, product_xz: float,
                      tip_tilt: float, stop_on_tip: bool, wind: float, ramp_step: float, rod: float,
-                     cos_elevation: float, disc: float, hoist: float, ground: np.ndarray,
+                     cos_elevation: float, disc: float, hoist: float, ground: np.ndarray, body: np.ndarray,
                      out: np.ndarray) -> tuple[int, int]:
     """The one-pendulum run (module docstring), the rope ``rope + hoist t`` m long at ``t`` s
     from the slew's start, the drive's position loop (:mod:`crane_advisor.dynamics.drive_loop`:
@@ -27,8 +29,9 @@ def integrate_single(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
     ramp and torque limit; ``out`` rows: time, slew angle and rate, rope vector, tilt, margin (m)
     and stability margin, torque, ground reaction, its centre of pressure, the rope's side
     force on the tip (N). ``gravity`` is ``(g_x, g_y, g_z)`` in the carrier frame, m/s^2
-    (tilted out of level); ``ground`` rows are the pads' springs (x, y m, k N/m; none: rigid
-    ground)."""
+    (tilted out of level); ``ground`` rows are the pads' springs (x, y m, k N/m, c N s/m; none:
+    rigid ground) and ``body`` the carrier's state on them
+    (:func:`~crane_advisor.engines.pendulum_springs.carrier_body`, moved in place)."""
     n_total = rates.shape[0]
     gx, gy, gz = gravity
     arm = parts[1][0] * parts[1][1] + parts[2][0] * parts[2][1]  # the slewing parts' moment along the boom, kg m
@@ -47,7 +50,11 @@ def integrate_single(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
         dx, dy = wind * ca + gx, wind * sa + gy
         scale = rope / math.sqrt(dx * dx + dy * dy + gz * gz)
         px, py, pz = radius * ca + dx * scale, radius * sa + dy * scale, height + gz * scale
+    elastic = ground.shape[0] > 0
+    if elastic:  # plumb below the tip of the carrier at rest on its springs
+        px, py = px + height * body[1], py + height * body[2]
     vx = vy = vz = 0.0
+    hanging = -load * gz  # the rope's vertical pull on the tip, N
     phi = 0.0
     phi_dot = 0.0
     phi_ddot = 0.0
@@ -55,7 +62,10 @@ def integrate_single(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
     tip_index = -1
     n = 0
     for k in range(n_total):
-        rock, rock_torque = rocking(edges, edge, height, phi, phi_dot, phi_ddot, ca, sa, gz, arm, arm_z)
+        if elastic:
+            rock, rock_torque = spring_rocking(body, height, ca, sa, gz, arm, radius, hanging)
+        else:
+            rock, rock_torque = rocking(edges, edge, height, phi, phi_dot, phi_ddot, ca, sa, gz, arm, arm_z)
         (alpha, omega, px, py, pz, vx, vy, vz, tau, acc, ca, sa, qx, qy, rx, ry, rz, wx, wy,
          wz) = _advance(alpha, ca, sa, omega, px, py, pz, vx, vy, vz,
                         min(max(rates[k] + gain * (angle_ref[k] - alpha), -cap), cap), dt, radius, height, rope,
@@ -70,8 +80,13 @@ def integrate_single(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
                                + wx * wx + wy * wy + wz * wz - hoist * hoist)
         phi, phi_dot, edge, margin, stability, weight, copx, copy = ground_and_rock(
             omega, acc, ca, sa, qx, qy, lam * rx / length, lam * ry / length, lam * rz / length, height,
-            load, gravity, edges, parts, static, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge, ground)
+            load, gravity, edges, parts, static, product_xz, rod, cos_elevation, disc, dt, phi, phi_dot, edge, ground,
+            body)
         phi_ddot = (phi_dot - was) / dt
+        hanging = -lam * rz / length
+        if elastic:  # the slew the carrier's motion added (pendulum_springs.spring_step)
+            alpha, omega = alpha + body[34], omega + body[35]
+            ca, sa = math.cos(alpha), math.sin(alpha)
 
         record_row(out, n, (k + 1) * dt, alpha, omega, rx, ry, rz, phi, margin, stability, tau, weight, copx, copy)
         out[n, 13] = lam / length * (ry * ca - rx * sa)  # the rope's pull on the tip across the boom
@@ -131,7 +146,8 @@ def ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, q
                      tz: float, height: float, load: float, gravity: tuple, edges: np.ndarray,
                      parts: tuple, static: tuple, product_xz: float, rod: float, cos_elevation: float,
                      disc: float, dt: float, phi: float, phi_dot: float, edge: int,
-                     ground: np.ndarray) -> tuple[float, float, int, float, float, float, float, float]:
+                     ground: np.ndarray,
+                     body: np.ndarray) -> tuple[float, float, int, float, float, float, float, float]:
     """The quasi-static ground reaction of one step (module docstring) and the rocking it
     drives: gravity and d'Alembert forces of the rigid parts, and the rope's force
     ``(tx, ty, tz)`` (N) on the tip at ``(qx, qy, height)`` (the standing carrier's; the force
@@ -140,12 +156,13 @@ def ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, q
     about them (kg m^2), ``parts`` the rigid parts of :func:`_rigid_parts` and ``static`` the
     crane at rest of :func:`_static_moments`;
     ``gravity`` (m/s^2, carrier frame) acts on every part, out of level its horizontal
-    components too, at the parts' heights; ``ground`` rows the pads' springs (x, y m, k N/m),
-    none on rigid ground: on springs the carrier standing on them tilts under the reaction's
-    moment and the centre of pressure moves out by the P-delta shift (:func:`spring_shift`; a
-    side lifted: :func:`edge_shift`). Returns the new tilt, tilt rate and tipping line (-1:
-    standing), the margin (m), the stability margin (the margin over the crane's at rest at
-    this slew angle), the ground reaction's total (N) and its centre of pressure (m)."""
+    components too, at the parts' heights; ``ground`` rows the pads' springs (x, y m, k N/m,
+    c N s/m), none on rigid ground: on springs this reaction drives the carrier on them
+    (:func:`~crane_advisor.engines.pendulum_springs.spring_step`, its state ``body``), whose
+    pads' forces are the reaction, and the tilt is its rocking beyond the springs. Returns the
+    new tilt, tilt rate and tipping line (-1: standing), the margin (m), the stability margin
+    (the margin over the crane's at rest at this slew angle), the ground reaction's total (N)
+    and its centre of pressure (m)."""
     n_edges = edges.shape[0]
     gx, gy, gz = gravity
     fz_total = 0.0
@@ -182,25 +199,24 @@ def ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, q
     weight = -fz_total
     copx = -my / fz_total
     copy = mx / fz_total
-    elastic = ground.shape[0] > 0
-    # the springs' tilt follows the loads slowly (quasi-static): the load hangs below the tilted
-    # tip, so its weight's lever moves as the tip's height x tilt
-    spring_lever = parts_lever - Fz * height
-    standing = False
-    if elastic and edge < 0:
-        standing, shift_x, shift_y = spring_shift(ground, weight, copx, copy, spring_lever)
-        if standing:
-            copx += shift_x
-            copy += shift_y
     carrier_x, carrier_y, slewing, total = static
     static_x, static_y = (carrier_x + slewing * ca) / total, (carrier_y + slewing * sa) / total
+    if ground.shape[0] > 0:  # on springs: the carrier's own motion, its pads' forces the reaction
+        # the load hangs below the tilted tip: its weight's lever is the tip's height x tilt
+        weight, copx, copy = spring_step(body, ground, weight, copx, copy, parts_lever - Fz * height, ca, sa, load,
+                                         qx, qy, dt)
+        worst = 1e300
+        at_rest = 1e300
+        for e in range(n_edges):
+            worst = min(worst, edges[e, 2] - edges[e, 0] * copx - edges[e, 1] * copy)
+            at_rest = min(at_rest, edges[e, 2] - edges[e, 0] * static_x - edges[e, 1] * static_y)
+        margin = worst if worst > 0.0 and weight > 0.0 else 0.0
+        return spring_tilt(ground, edges, body), 0.0, -1, margin, margin / at_rest, weight, copx, copy
     worst = 1e300
     worst_edge = 0
     at_rest = 1e300
     for e in range(n_edges):
         d = edges[e, 2] - edges[e, 0] * copx - edges[e, 1] * copy
-        if elastic and not standing:
-            d -= edge_shift(ground, edges, e, spring_lever)
         if d < worst:
             worst = d
             worst_edge = e
@@ -212,8 +228,6 @@ def ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, q
     if edge >= 0:
         nx, ny, offset = edges[edge, 0], edges[edge, 1], edges[edge, 2]
         d_e = offset - nx * copx - ny * copy
-        if elastic and not standing:
-            d_e -= edge_shift(ground, edges, edge, spring_lever)
         # own inertias about the tipping line: the carrier's, the boom rod's (m L^2/12 about
         # an axis at angle acos(d.t) to it) and the turntable disc's (I/2, horizontal axis)
         along = cos_elevation * (nx * sa - ny * ca)
@@ -242,82 +256,7 @@ def ground_and_rock(omega: float, acc: float, ca: float, sa: float, qx: float, q
     margin = worst if worst > 0.0 else 0.0
     if phi > 0.0:
         margin = 0.0
-    if elastic and not standing:  # the reaction's centre on the springs of the side that stands
-        out_shift = edge_shift(ground, edges, worst_edge, spring_lever)
-        copx += edges[worst_edge, 0] * out_shift
-        copy += edges[worst_edge, 1] * out_shift
     return phi, phi_dot, edge, margin, margin / at_rest, weight, copx, copy
-
-
-@numba.njit(cache=True)
-def spring_shift(ground: np.ndarray, weight: float, copx: float, copy: float,
-                 lever: float) -> tuple[bool, float, float]:
-    """The P-delta shift (m) of the ground reaction's centre of pressure of a rigid carrier
-    standing on pad springs (``ground`` rows: x, y m, k N/m), ``weight`` (N) acting at
-    ``(copx, copy)`` on rigid ground and ``lever`` (N m/rad) the sum of the vertical loads
-    times their heights (:func:`ground_and_rock`'s, the load's at the tip's height).
-
-    The pad plane settles by ``delta_i = w + s . r_i`` (down, m; ``s`` its slope, rad) and each
-    pad that pushes carries ``k_i delta_i``; tilting by ``s`` moves every load at height z by
-    z s, so the reaction's centre is ``c' = c + lever s / W``. Force and moment balance,
-    ``sum k_i delta_i = W`` and ``sum k_i delta_i r_i = W c + lever s``, are three linear
-    equations in (w, s), solved by Cramer's rule on the pads that push; a pad that would pull
-    (``delta_i < 0``) is dropped, the most negative first, and the system solved again.
-    Returns whether the carrier stands on its springs (three pads or more push and their
-    rotational stiffness exceeds the P-delta's) and the shift ``lever s / W`` (x, y)."""
-    n = ground.shape[0]
-    lifted = np.zeros(n, dtype=np.bool_)
-    for _ in range(n - 2):
-        a00 = a01 = a02 = a11 = a12 = a22 = 0.0
-        count = 0
-        for i in range(n):
-            if not lifted[i]:
-                x, y, k = ground[i, 0], ground[i, 1], ground[i, 2]
-                a00 += k
-                a01 += k * x
-                a02 += k * y
-                a11 += k * x * x
-                a12 += k * x * y
-                a22 += k * y * y
-                count += 1
-        a11 -= lever
-        a22 -= lever
-        minor = a00 * a11 - a01 * a01
-        det = a00 * (a11 * a22 - a12 * a12) - a01 * (a01 * a22 - a12 * a02) + a02 * (a01 * a12 - a11 * a02)
-        if count < 3 or minor <= 0.0 or det <= 0.0:
-            return False, 0.0, 0.0
-        b0, b1, b2 = weight, weight * copx, weight * copy
-        w = (b0 * (a11 * a22 - a12 * a12) - a01 * (b1 * a22 - a12 * b2) + a02 * (b1 * a12 - a11 * b2)) / det
-        sx = (a00 * (b1 * a22 - a12 * b2) - b0 * (a01 * a22 - a12 * a02) + a02 * (a01 * b2 - b1 * a02)) / det
-        sy = (a00 * (a11 * b2 - b1 * a12) - a01 * (a01 * b2 - b1 * a02) + b0 * (a01 * a12 - a11 * a02)) / det
-        lowest, at = 0.0, -1
-        for i in range(n):
-            settle = w + sx * ground[i, 0] + sy * ground[i, 1]
-            if not lifted[i] and settle < lowest:
-                lowest, at = settle, i
-        if at < 0:
-            return True, lever * sx / weight, lever * sy / weight
-        lifted[at] = True
-    return False, 0.0, 0.0
-
-
-@numba.njit(cache=True)
-def edge_shift(ground: np.ndarray, edges: np.ndarray, e: int, lever: float) -> float:
-    """The P-delta shift (m, outward across tipping line ``e``) of the reaction's centre of a
-    carrier whose far side has lifted: the line's pads (``ground`` rows x, y m, k N/m) carry
-    the weight W and settle by ``W / (k_a + k_b)`` while the farthest pad, ``d`` m across, is at
-    the ground's level, so the carrier's slope across the line is ``W / ((k_a + k_b) d)`` and the
-    shift ``lever / ((k_a + k_b) d)``: the limit of :func:`spring_shift`'s as the far side
-    unloads (on a rectangle of equal pads both are ``lever / (2 k d)`` there)."""
-    nx, ny, offset = edges[e, 0], edges[e, 1], edges[e, 2]
-    far = 0.0
-    on_line = 0.0
-    for i in range(ground.shape[0]):
-        d = offset - nx * ground[i, 0] - ny * ground[i, 1]
-        far = max(far, d)
-        if abs(d) <= 1e-9 * (1.0 + abs(offset)):
-            on_line += ground[i, 2]
-    return lever / (on_line * far)
 
 
 @numba.njit(cache=True, inline="always")

@@ -98,7 +98,7 @@ def check_resolved(model: SlewModel, engine: str) -> None:
             f"--ground: the pads' springs ({model.crane.ground.stiffness_n_m / 1e6:.4g} MN/m each) bounce at "
             f"{omega / (2 * math.pi):.3g} Hz, too fast for the {engine} engine's step of {model.dt * 1e3:.4g} ms; "
             f"give --dt {SPRING_STEP_LIMIT / omega * 1e3:.3g} ms or less, or use rigid ground (their stiff limit) "
-            "or the pendulum engine (quasi-static springs)")
+            "or the pendulum engine (its carrier's springs in substeps)")
 
 
 def rest_pose(model: SlewModel, alpha: float) -> tuple[float, Rotation]:
