@@ -11,6 +11,7 @@ where it hangs below the tilted tip at rest).
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import math
 
@@ -454,6 +455,25 @@ def lift_off_speed(crane: Crane, engine: str, low: float, high: float, tolerance
         mid = 0.5 * (low + high)
         low, high = (low, mid) if lifts(mid) else (mid, high)
     return 0.5 * (low + high)
+
+
+@pytest.mark.parametrize("speed, lifts", [(2.5, False), (2.7, True)])
+def test_the_three_engines_agree_on_the_soft_clay_lift_off(at60: Crane, speed: float, lifts: bool) -> None:
+    """The AT-60 at 41 m / 24 m with 9 t on soft clay (5.4 MN/m pads on 1.5 m mats): the three
+    engines lift a side in the same slews, at 2.7 deg/s (the band 2.59-3.0 deg/s where the stop
+    meets the load's swing and the carrier's rocking) and not at 2.5, and when they lift, within
+    0.1 s of each other (measured 33.75, 33.77 and 33.78 s). At 2.6 deg/s quasi-static springs,
+    and MuJoCo with its carrier yawing on soft friction, lifted none (least margins 0.23, 0.74)."""
+    from crane_advisor.engines import simulate
+
+    crane = at60.with_ground(parse_ground("soft-clay", Mat(1.5, 1.5)))
+    engines = ["pendulum", "pybullet"]
+    if importlib.util.find_spec("mujoco") is not None:
+        engines.append("mujoco")
+    times = [simulate(crane, SlewCase(41.0, 24.0, 9000.0, speed), engine).lift_off_time_s for engine in engines]
+    assert [t is not None for t in times] == [lifts] * len(engines), times
+    if lifts:
+        assert max(times) - min(times) < 0.1, times
 
 
 def test_stiffer_ground_converges_to_rigid(at60: Crane) -> None:
