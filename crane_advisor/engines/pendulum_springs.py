@@ -27,8 +27,9 @@ substeps of the engine's step, ``omega_max h <= 0.1`` for the stiffest mode (per
 below 0.1 %); the ground reaction recorded is the pads' forces, and the tilt the rocking
 beyond the springs (:func:`~crane_advisor.engines.springs.rocking_tilt`'s, from the pads'
 clearances ``-delta_i``). The tilt moves the boom tip ``height`` up across by ``height s``:
-the load is integrated below the moved tip, and the drive meets gravity's component ``g s``
-along the tilt and the d'Alembert force ``-z s''`` on the slewing parts (:func:`spring_rocking`).
+the load is integrated below the moved tip, and the drive meets the weights' torque about the
+tilted slew axis (:func:`spring_rocking`) and the carrier's reaction through the slewing body's
+products of inertia, solved with the carrier (:func:`spring_step`).
 """
 
 from __future__ import annotations
@@ -45,13 +46,13 @@ from crane_advisor.engines.springs import rest_pose
 
 __all__ = ["BODY_SIZE", "OMEGA_STEP", "carrier_body", "mass_matrix", "spring_step", "spring_tilt", "spring_rocking"]
 
-#: The carrier state array's layout: ``q`` (0-2), ``q'`` (3-5), ``q''`` over the last step (6-8), the
-#: substeps per step (9), the carrier's and the slewing body's mass (10, 11), the slewing body's
-#: CoM (x, y) at slew angle 0 (12, 13), the carrier's moment m (x, y) (14, 15), the inertia
-#: tensors about the origin, row by row, of the carrier (16-24) and of the slewing body at slew
-#: angle 0 (25-33), the slew's angle and rate the carrier's motion added in the last step (34,
-#: 35; rad, rad/s), the slewing inertia (36, kg m^2) and the last step's load ``(W, W c_x, W c_y,
-#: L)`` (37-40; W 0: none yet).
+#: The carrier state array's layout: the coordinates q (0-2), their rates (3-5) and their mean
+#: acceleration over the last step (6-8), the substeps per step (9), the carrier's and the
+#: slewing body's mass (10, 11), the slewing body's CoM (x, y) at slew angle 0 (12, 13), the
+#: carrier's moment m (x, y) (14, 15), the inertia tensors about the origin, row by row, of the
+#: carrier (16-24) and of the slewing body at slew angle 0 (25-33), the slew's angle and rate
+#: the carrier's motion added in the last step (34, 35; rad, rad/s), the slewing inertia (36,
+#: kg m^2) and the last step's load W, W c_x, W c_y, L (37-40; W 0: none yet).
 BODY_SIZE = 41
 
 
@@ -89,9 +90,9 @@ def spring_step(body: np.ndarray, ground: np.ndarray, weight: float, copx: float
     The slew and the tilt are coupled through the slewing body's products of inertia about the
     origin, ``p = (0, -J_zy, J_zx)``: the reaction's moment per unit slew acceleration (in the
     rigid ground's reaction, at the drive's acceleration) and the drive's reaction torque per
-    unit ``q''``, which adds ``p . q'' / J`` to the slew's acceleration (``J`` the slewing
+    unit ``q''``, which adds ``p.q'' / J`` to the slew's acceleration (``J`` the slewing
     inertia, the drive's torque given). Solved together within the substeps: the carrier moves
-    with the mass matrix ``M - p p^T / J`` and the slew gains ``p . q'' / J``, an angle and a
+    with the mass matrix ``M - p p^T / J`` and the slew gains ``p.q'' / J``, an angle and a
     rate (``body[34:36]``) the engine adds to its slew. Free of springs, the slew then
     accelerates at ``tau / (J - p^T M^-1 p)`` (Sherman-Morrison), the whole crane's.
 
@@ -188,7 +189,7 @@ def spring_rocking(body: np.ndarray, height: float, ca: float, sa: float, gz: fl
     ground's :func:`~crane_advisor.engines.pendulum_single.rocking` for a tilt ``s`` in any
     direction): the boom tip ``height`` m up moves across by ``height s`` (offset, velocity,
     acceleration, x and y), and the drive meets the torque of the weights about the tilted slew
-    axis, ``(-g_z arm + T R) s . e_t`` (``arm`` = sum m r, kg m, of the slewing parts along the
+    axis, ``(-g_z arm + T R) s.e_t`` (``arm`` = sum m r, kg m, of the slewing parts along the
     boom at cos/sin ``ca``, ``sa``; the rope's vertical pull ``hanging`` T, N, at the tip's
     ``radius`` R, m), N m; the reaction to the tilt's acceleration is :func:`spring_step`'s."""
     sx, sy, vx, vy, ax, ay = body[1], body[2], body[4], body[5], body[7], body[8]
