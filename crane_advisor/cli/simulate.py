@@ -154,9 +154,10 @@ def simulate(
         commands = [CommandKind.UNSHAPED, CommandKind.SHAPED] if compare else [command]
         results = [run(crane, case.with_(command=c), engine, keep_trace=True, gui=gui) for c in commands]
     if crane.ground is not None:
-        warning("elastic ground is not validated for decisions: on soft ground the three engines' lift-off speeds"
-                " differ by up to 4x (docs/models.md, 'Elastic ground under the pads'); lift, envelope and report"
-                " stand the crane on rigid pads")
+        warning("elastic ground is not validated for decisions: the three engines' lift-off speeds on the AT-60"
+                " agree within 2 % on 15 of 18 soil cells, but their tip-over speeds differ by up to 12 % and their"
+                " reserve speeds by up to 2x (docs/models.md, 'Elastic ground under the pads'); lift, envelope and"
+                " report stand the crane on rigid pads")
     for r in results:
         if r.not_finished_reason is not None:
             warning(f"{r.case['command']}: the simulation did not finish ({r.not_finished_reason}): no verdict")
