@@ -111,8 +111,8 @@ def simulate(
     from crane_advisor.dynamics.outcome import TIP_TILT_DEG
     from crane_advisor.dynamics.profiles import read_slew_profile
     from crane_advisor.dynamics.result import traces_csv
+    from crane_advisor.engines import fall_line
     from crane_advisor.engines import simulate as run
-    from crane_advisor.engines.shared import fall_line
     from crane_advisor.envelope.settings import MAX_RESERVE, slope_data
     from crane_advisor.shapers import ShaperType, shaper_params
 

@@ -58,7 +58,7 @@ if TYPE_CHECKING:
     from crane_advisor.statics.crane import Crane
 
 __all__ = ["Engine", "Simulator", "REFINE_MARGIN", "REFINE_FACTOR", "near_threshold", "open_simulator", "run_refined",
-           "simulate"]
+           "simulate", "fall_line"]
 
 #: Stability-margin band around a verdict's threshold in which the verdict is re-run at a
 #: finer step. On 96 lab-crane slews (two booms, five radii, 0.3-1.5 x the drive max,
@@ -235,3 +235,27 @@ def simulate(crane: "Crane", case: "SlewCase", engine: Engine | str = Engine.PYB
         if refine:
             return run_refined(simulator, crane, case, keep_trace)
         return simulator.run(crane, case, keep_trace)
+
+
+def fall_line(crane: "Crane", case: "SlewCase") -> float | None:
+    """The fall line (deg) a whole-crane engine tilts gravity toward for ``case`` on ``crane``
+    (:func:`crane_advisor.engines.pendulum.simulated_fall_line`, imported only out of level: a
+    level crane's run loads no numba; here, not in :mod:`.shared`, which the reduced-order
+    engine's own parts import); None level.
+
+    Parameters
+    ----------
+    crane : Crane
+        The crane on its slope.
+    case : SlewCase
+        The slew.
+
+    Returns
+    -------
+    float or None
+    """
+    if crane.slope.level:
+        return None
+    from crane_advisor.engines.pendulum import simulated_fall_line
+
+    return simulated_fall_line(crane, case)

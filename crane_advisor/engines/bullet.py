@@ -50,13 +50,12 @@ from crane_advisor.dynamics.outcome import TIP_TILT_DEG
 from crane_advisor.dynamics.reference import build_command
 from crane_advisor.dynamics.rest_bound import EarlyStop, Swing
 from crane_advisor.dynamics.result import SlewResult, summarize
-from crane_advisor.engines import REFINE_MARGIN, springs
+from crane_advisor.engines import REFINE_MARGIN, fall_line, springs
 from crane_advisor.engines.pybullet_loader import pb
 from crane_advisor.engines.shared import (
     HOIST_LINK_MASS_FRACTION,
     PAD_FRICTION,
     PAYLOAD_RADIUS_FRACTION,
-    fall_line,
     hanging_at_rest,
     in_carrier_frame,
     record_trace,

@@ -108,9 +108,9 @@ from crane_advisor.dynamics.outcome import TIP_TILT_DEG
 from crane_advisor.dynamics.reference import build_command
 from crane_advisor.dynamics.rest_bound import EarlyStop, Swing
 from crane_advisor.dynamics.result import SlewResult, summarize
-from crane_advisor.engines import REFINE_MARGIN, springs
+from crane_advisor.engines import REFINE_MARGIN, fall_line, springs
 from crane_advisor.engines.mujoco_model import crane_mjcf, import_mujoco, rest_penetration
-from crane_advisor.engines.shared import fall_line, hanging_at_rest, record_trace
+from crane_advisor.engines.shared import hanging_at_rest, record_trace
 from crane_advisor.statics.crane import Crane
 
 __all__ = ["MujocoWorld", "open_simulator"]

@@ -12,15 +12,13 @@ import math
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from crane_advisor.dynamics.case import SlewCase
 from crane_advisor.dynamics.fall_line import from_plumb
 from crane_advisor.dynamics.model import SlewModel
 from crane_advisor.dynamics.result import Trace, swing_components
 from crane_advisor.dynamics.steps import Steps, ground_margins
-from crane_advisor.statics.crane import Crane
 
 __all__ = ["SETTLE_S", "PAD_FRICTION", "PAYLOAD_RADIUS_FRACTION", "HOIST_LINK_MASS_FRACTION", "record_trace",
-           "slewing_body_inertia", "hanging_at_rest", "fall_line", "in_carrier_frame"]
+           "slewing_body_inertia", "hanging_at_rest", "in_carrier_frame"]
 
 SETTLE_S = 0.25  # s on the pads before the slew starts, drive holding
 
@@ -103,29 +101,6 @@ def _rope_side_force(time: np.ndarray, alpha: np.ndarray, masses: list[tuple[flo
         if across is not None:
             side += mass * across
     return side
-
-
-def fall_line(crane: Crane, case: SlewCase) -> float | None:
-    """The fall line (deg) a whole-crane engine tilts gravity toward for ``case`` on ``crane``
-    (:func:`crane_advisor.engines.pendulum.simulated_fall_line`, imported only out of level: a
-    level crane's run loads no numba); None level.
-
-    Parameters
-    ----------
-    crane : Crane
-        The crane on its slope.
-    case : SlewCase
-        The slew.
-
-    Returns
-    -------
-    float or None
-    """
-    if crane.slope.level:
-        return None
-    from crane_advisor.engines.pendulum import simulated_fall_line
-
-    return simulated_fall_line(crane, case)
 
 
 def in_carrier_frame(point: tuple[float, float, float], centre: tuple[float, float, float],
