@@ -50,13 +50,12 @@ from crane_advisor.dynamics.outcome import TIP_TILT_DEG
 from crane_advisor.dynamics.reference import build_command
 from crane_advisor.dynamics.rest_bound import EarlyStop, Swing
 from crane_advisor.dynamics.result import SlewResult, summarize
-from crane_advisor.engines import REFINE_MARGIN, springs
+from crane_advisor.engines import REFINE_MARGIN, fall_line, springs
 from crane_advisor.engines.pybullet_loader import pb
 from crane_advisor.engines.shared import (
     HOIST_LINK_MASS_FRACTION,
     PAD_FRICTION,
     PAYLOAD_RADIUS_FRACTION,
-    fall_line,
     hanging_at_rest,
     in_carrier_frame,
     record_trace,
@@ -178,8 +177,9 @@ class BulletWorld:
         )
         pb.changeDynamics(self.ground, -1, lateralFriction=PAD_FRICTION, restitution=0.0, physicsClientId=c)
         if crane.ground is not None:  # the pads' springs: PyBullet's soft contact, F = k x + c x'
-            pb.changeDynamics(body, -1, contactStiffness=crane.ground.stiffness_n_m, physicsClientId=c,
-                              contactDamping=crane.ground.damping_n_s_m(model.total_mass / len(pads)))
+            k = crane.ground.stiffness_n_m
+            pb.changeDynamics(body, -1, contactStiffness=k, physicsClientId=c, contactDamping=springs.bullet_damping(
+                k, crane.ground.damping_n_s_m(model.total_mass / len(pads)), model.dt))
         pb.changeDynamics(
             body, 0, localInertiaDiagonal=slew_diag, linearDamping=0.0, angularDamping=0.0,
             jointDamping=0.0, physicsClientId=c,
