@@ -53,7 +53,7 @@ NUMBER_TESTS = {
 def test_every_command_has_a_number_test():
     table = (ROOT / "README.md").read_text().split("| command | what it does |")[1].split("\n\n")[0]
     commands = re.findall(r"^\| `([a-z]+)[ `]", table, flags=re.MULTILINE)
-    assert len(commands) == 12 and set(commands) == set(NUMBER_TESTS), commands
+    assert len(set(commands)) == 12 and set(commands) == set(NUMBER_TESTS), commands  # lift: a spec, a lift file
     for command, where in NUMBER_TESTS.items():
         module, function = where.split("::")
         assert callable(getattr(importlib.import_module(f"tests.{module}"), function, None)), (command, where)
