@@ -36,7 +36,7 @@ import queue
 import signal
 import threading
 import uuid
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from concurrent.futures import CancelledError
 from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass
@@ -193,8 +193,8 @@ def _replay(task: Task, crane: Crane, settings: EnvelopeSettings, version: str, 
     def miss() -> SimRecord:
         raise _NotCachedError
 
-    def simulate(case: SlewCase) -> SimRecord:
-        key = case_key(crane.digest, settings.engine.value, version, case.key())
+    def simulate(case: SlewCase, engine: Engine = settings.engine) -> SimRecord:
+        key = case_key(crane.digest, engine.value, version, case.key())
         record, source = lookup(key, seen, cache.get, miss)
         known[key] = record
         counted[0] += 1
@@ -202,7 +202,7 @@ def _replay(task: Task, crane: Crane, settings: EnvelopeSettings, version: str, 
         return record
 
     try:
-        return run_scan(task, settings, crane.drive.max_speed_deg_s, simulate)
+        return run_scan(task, settings, crane.drive.max_speed_deg_s, simulate, _screen(simulate, settings))
     except _NotCachedError:
         return _Job(ident=ident, task=task, settings=settings, spec_json=crane.spec.model_dump_json(),
                     config=crane.configuration_name, version=version, known=known, skip=counted[0], memo=memo,
@@ -380,13 +380,12 @@ def _run_job(job: _Job) -> tuple[dict[str, Any], list[list]]:
                          f" {job.version}: install the same crane-advisor and numpy, scipy, numba and pybullet"
                          " versions on every worker")
     crane = _crane(job.spec_json, job.config, job.slope)
-    engine = job.settings.engine
     known = dict(job.known)  # the worker's view of the client's cache: what it was sent and what it ran
     memo: dict[str, SimRecord] | None = {} if job.memo else None
     slews: list[list] = []  # [ident, seq, source, key, record JSON (None unless run here)]
     done = [0]  # slews of the scan so far, the client's included
 
-    def simulate(case: SlewCase) -> SimRecord:
+    def simulate(case: SlewCase, engine: Engine = job.settings.engine) -> SimRecord:
         key = case_key(crane.digest, engine.value, job.version, case.key())
 
         def run() -> SimRecord:
@@ -401,5 +400,12 @@ def _run_job(job: _Job) -> tuple[dict[str, Any], list[list]]:
             slews.append(slew)
         return record
 
-    out = run_scan(job.task, job.settings, crane.drive.max_speed_deg_s, simulate)
+    out = run_scan(job.task, job.settings, crane.drive.max_speed_deg_s, simulate, _screen(simulate, job.settings))
     return out, slews
+
+
+def _screen(simulate: Callable[[SlewCase, Engine], SimRecord],
+            settings: EnvelopeSettings) -> Callable[[SlewCase], SimRecord] | None:
+    """The screen's records of a scan by ``simulate`` (None: ``settings`` screen nothing)."""
+    engine = settings.screen_engine
+    return None if engine is None else (lambda case: simulate(case, engine))

@@ -114,16 +114,18 @@ class _Worker:
         warn = None if messages is None else lambda text: messages.put(("warning", text))
         self.cache = ResultCache(None if cache_dir is None else Path(cache_dir), warn=warn)
         self.memo: dict[str, SimRecord] | None = {} if memo else None
-        self._simulator: Simulator | None = None
+        self._simulators: dict[Engine, Simulator] = {}
 
-    def simulate(self, case: SlewCase) -> SimRecord:
-        """The record of ``case``: from this run's memo, the cache, or a new simulation."""
-        key = case_key(self.crane.digest, self.engine.value, self.version, case.key())
+    def simulate(self, case: SlewCase, engine: Engine | None = None) -> SimRecord:
+        """The record of ``case`` by ``engine`` (default: the sweep's): from this run's memo, the
+        cache, or a new simulation."""
+        engine = engine or self.engine
+        key = case_key(self.crane.digest, engine.value, self.version, case.key())
 
         def run() -> SimRecord:
-            if self._simulator is None:
-                self._simulator = open_simulator(self.engine)
-            record = SimRecord.model_validate(run_refined(self._simulator, self.crane, case).to_dict())
+            if engine not in self._simulators:
+                self._simulators[engine] = open_simulator(engine)
+            record = SimRecord.model_validate(run_refined(self._simulators[engine], self.crane, case).to_dict())
             self.cache.put(key, record)
             return record
 
@@ -134,8 +136,8 @@ class _Worker:
 
     def close(self) -> None:
         """Release the simulator and the cache connection."""
-        if self._simulator is not None:
-            self._simulator.close()
+        for simulator in self._simulators.values():
+            simulator.close()
         self.cache.close()
 
 
@@ -159,7 +161,9 @@ def _pool_init(parent: int, sweeps: Sweeps, cache_dir: str | None, version: str,
 
 def _run_task(task: Task, settings: EnvelopeSettings) -> tuple[tuple[int, int, CommandKind], dict[str, Any]]:
     worker = _WORKER[task.sweep]
-    return task.key, run_scan(task, settings, worker.crane.drive.max_speed_deg_s, worker.simulate)
+    engine = settings.screen_engine
+    screen = None if engine is None else (lambda case: worker.simulate(case, engine))
+    return task.key, run_scan(task, settings, worker.crane.drive.max_speed_deg_s, worker.simulate, screen)
 
 
 # --- the sweep --------------------------------------------------------------------------
@@ -289,9 +293,11 @@ def compute_envelopes(
     for n, (crane, rows) in enumerate(zip(cranes, plans)):
         done = [_row(plan, results.get((n, i, CommandKind.UNSHAPED)), results.get((n, i, CommandKind.SHAPED)))
                 for i, plan in enumerate(rows)]
-        counts = counter.counts[n]
+        counts, slews = counter.counts[n], counter.slews[n]
         envelopes.append(Envelope(crane=crane.name, spec_digest=crane.digest, slope=slope_data(crane.slope),
                                   max_speed_deg_s=crane.drive.max_speed_deg_s, settings=settings[n], rows=done,
+                                  reference_slews=slews["reference"], screen_slews=slews["screen"],
+                                  screen_misses=slews["misses"],
                                   simulations=counts["run"], cached=counts["cached"], repeated=counts["repeat"],
                                   ended_early=counter.ended_early[n]))
     return envelopes

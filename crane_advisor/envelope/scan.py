@@ -17,7 +17,7 @@ from typing import Any
 
 from crane_advisor.envelope.settings import EnvelopeSettings
 
-__all__ = ["scan_max_safe_speed", "scan_budget", "round_speed"]
+__all__ = ["scan_max_safe_speed", "scan_budget", "round_speed", "walk_speeds", "walk_budget"]
 
 
 def round_speed(value: float) -> float:
@@ -39,6 +39,36 @@ def round_speed(value: float) -> float:
     0.3
     """
     return round(value, 9)
+
+
+def walk_speeds(max_speed: float, settings: EnvelopeSettings, also: Iterable[float] = ()) -> list[float]:
+    """The speeds the scan's walk visits, in order: every ``scan_step`` x ``max_speed`` up to
+    ``scan_limit`` x ``max_speed``, with the speeds of ``also`` in that range.
+
+    Parameters
+    ----------
+    max_speed : float
+        The drive's max slew speed, deg/s.
+    settings : EnvelopeSettings
+        The scan's step and limit.
+    also : iterable of float
+        Further speeds, deg/s.
+
+    Returns
+    -------
+    list of float
+        deg/s, rising, each :func:`round_speed`-ed.
+
+    Examples
+    --------
+    >>> walk_speeds(10.0, EnvelopeSettings(scan_step=0.25, resolution=0.05, scan_limit=1.0), also=[6.0, 11.0])
+    [2.5, 5.0, 6.0, 7.5, 10.0]
+    """
+    step = settings.scan_step * max_speed
+    count = int(math.floor(settings.scan_limit / settings.scan_step + 1e-9))
+    top = round_speed(count * step)
+    return sorted({round_speed(k * step) for k in range(1, count + 1)}
+                  | {round_speed(v) for v in also if 0 < round_speed(v) <= top})
 
 
 def scan_max_safe_speed(
@@ -85,13 +115,8 @@ def scan_max_safe_speed(
     >>> speed, limited, failure
     (0.6, False, 0.65)
     """
-    step = settings.scan_step * max_speed
-    count = int(math.floor(settings.scan_limit / settings.scan_step + 1e-9))
-    top = round_speed(count * step)
-    speeds = sorted({round_speed(k * step) for k in range(1, count + 1)}
-                    | {round_speed(v) for v in also if 0 < round_speed(v) <= top})
     last_safe, last_result, failed, failure = 0.0, None, None, None
-    for speed in speeds:
+    for speed in walk_speeds(max_speed, settings, also):
         result = simulate(speed)
         if not safe(result):
             failed, failure = speed, result
@@ -125,6 +150,29 @@ def scan_budget(settings: EnvelopeSettings, failure_map: bool) -> int:
     -------
     int
     """
-    scan = int(math.floor(settings.scan_limit / settings.scan_step + 1e-9))
     bisection = int(math.ceil(math.log2(settings.scan_step / settings.resolution))) + 1
-    return scan + bisection + (len(settings.speed_fractions) if failure_map else 0)
+    return walk_budget(settings, failure_map) + bisection
+
+
+def walk_budget(settings: EnvelopeSettings, failure_map: bool) -> int:
+    """Most speeds the walk of one scan with ``settings`` visits (:func:`walk_speeds`): every
+    scan speed, and the failure map's speeds when ``failure_map``.
+
+    Parameters
+    ----------
+    settings : EnvelopeSettings
+        The sweep's settings.
+    failure_map : bool
+        Count the failure map's speeds too.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> walk_budget(EnvelopeSettings(), True)
+    43
+    """
+    scan = int(math.floor(settings.scan_limit / settings.scan_step + 1e-9))
+    return scan + (len(settings.speed_fractions) if failure_map else 0)

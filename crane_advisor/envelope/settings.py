@@ -18,7 +18,8 @@ from crane_advisor.shapers import ShaperType, default_param_items
 from crane_advisor.statics.slope import Slope
 
 __all__ = [
-    "MIN_RESERVE", "MAX_RESERVE", "ENGINE_ALLOWANCE", "EnvelopeSettings", "NotSimulated", "FailurePoint", "ScanResult",
+    "MIN_RESERVE", "MAX_RESERVE", "ENGINE_ALLOWANCE", "SCREEN_MARGIN", "SCREEN_TOLERANCE", "SCREEN_SIDE_LOAD_FRACTION",
+    "EnvelopeSettings", "NotSimulated", "FailurePoint", "ScanResult",
     "EnvelopeRow", "Envelope", "slope_data",
 ]
 
@@ -67,6 +68,27 @@ MAX_RESERVE = 0.9
 #: (8 slews of 4 lifts); an independent model ended 2 of 18 recommended slews 0.002 below a
 #: 0.25 reserve (issue 23). 0.02 covers the largest spread 1.4 times.
 ENGINE_ALLOWANCE = 0.02
+#: The screen's stated margin of failure: a scanned speed whose screened slew (the reduced-order
+#: engine's) kept less than ``threshold + SCREEN_MARGIN`` of the static margin (the threshold: 0,
+#: or the reserve with its allowance) is verified by the reference engine; above it the screen's
+#: verdict (safe) stands. Measured on the lab crane (boom 0.9144 m, its 7 radii, unshaped and
+#: shaped, 5-200 % of the drive max in 5 % steps up to the first tip-over: 458 slews, whole, in
+#: both engines): the reduced-order engine's minimum margin was above PyBullet's by at most 0.174
+#: (0.8 m, unshaped, 10 %: 0.912 against 0.738; PyBullet's servo at low speed), and by at most
+#: 0.035 where either was below 0.35 (0.8 m, unshaped, 70 %: 0.136 against 0.101); below it by at
+#: most 0.008. 0.35 covers the largest 2.0 times.
+SCREEN_MARGIN = 0.35
+#: The screen's stated tolerance: a verified slew whose margin differs from the screen's by more
+#: than this (either way), or whose verdict differs, contradicts the screen, and its cell's scan is
+#: run again with the reference engine alone (a screen miss). Below :data:`SCREEN_MARGIN`, so that
+#: a cell whose verified slews all keep within it leaves the unverified ones (the screen's margin
+#: above the threshold by SCREEN_MARGIN or more) above the threshold by SCREEN_MARGIN -
+#: SCREEN_TOLERANCE = 0.25; 2.9 times the 0.035 measured below 0.35 (lab crane, as above).
+SCREEN_TOLERANCE = 0.1
+#: With a side-load limit: a screened slew whose peak side load reached this fraction of the limit
+#: is verified (the engines' peak side loads agreed within 0.7 %: 2.870 N PyBullet, 2.851 N
+#: reduced-order on a lab lift, :mod:`crane_advisor.dynamics.side_load`).
+SCREEN_SIDE_LOAD_FRACTION = 0.9
 #: Bounds on the work of one sweep: the scan's top speed (x the drive max) and the scan
 #: speeds per cell (a scan to 1e9 x the max speed would run for ever).
 MAX_SCAN_LIMIT = 10.0
@@ -114,6 +136,13 @@ class EnvelopeSettings(_Model):
     reserve: float | None = Field(
         default=None, description="None: the seed's criterion (no tip-over); else the advice's: the stability"
         " margin keeps this fraction of the static margin (and no pad lifts off)")
+    screen: bool = Field(
+        default=True, description="the reduced-order engine screens every scan, the engine verifies the slews that"
+        " decide it (no effect with engine pendulum)")
+    screen_margin: float = Field(default=SCREEN_MARGIN, description="margin of failure below which a screened slew"
+                                 " is verified, fraction of the static margin above the threshold")
+    screen_tolerance: float = Field(default=SCREEN_TOLERANCE, description="largest difference between a verified"
+                                    " slew's margin and the screen's before the cell is rescanned")
 
     @model_validator(mode="after")
     def _ranges(self) -> "EnvelopeSettings":
@@ -136,6 +165,11 @@ class EnvelopeSettings(_Model):
         if self.reserve is not None and not MIN_RESERVE <= self.reserve <= MAX_RESERVE:
             raise ValueError(f"reserve: must lie in [{MIN_RESERVE:g}, {MAX_RESERVE:g}] of the static margin, got"
                              f" {self.reserve:g}")
+        if not 0 < self.screen_margin < 1:
+            raise ValueError(f"screen margin: must lie in (0, 1) of the static margin, got {self.screen_margin:g}")
+        if not 0 < self.screen_tolerance < self.screen_margin:
+            raise ValueError(f"screen tolerance: must lie in (0, screen margin = {self.screen_margin:g}), got"
+                             f" {self.screen_tolerance:g}")
         if len(self.speed_fractions) > MAX_SPEED_FRACTIONS:
             raise ValueError(f"speed fractions: at most {MAX_SPEED_FRACTIONS}, got {len(self.speed_fractions)}")
         if any(not 0 < f <= self.scan_limit for f in self.speed_fractions):
@@ -157,6 +191,12 @@ class EnvelopeSettings(_Model):
         early stop): 0, and the reserve with its allowance for the engines (:data:`ENGINE_ALLOWANCE`)
         when there is one."""
         return (0.0,) if self.reserve is None else (0.0, self.reserve + ENGINE_ALLOWANCE)
+
+    @property
+    def screen_engine(self) -> Engine | None:
+        """The engine that screens the scans: the reduced-order one when ``screen`` and the engine
+        is another (None: every slew is the engine's own)."""
+        return Engine.PENDULUM if self.screen and self.engine is not Engine.PENDULUM else None
 
     @property
     def slew_deg(self) -> float:
@@ -297,6 +337,12 @@ class Envelope(_Model):
         One per chart cell.
     slope : dict or None
         Out of level, the crane's slope (:func:`slope_data`); None level.
+    reference_slews, screen_slews : int
+        The slews the scans asked of the engine and of the screen's (cached ones too: the same
+        for any cache, ``jobs`` or cluster).
+    screen_misses : int
+        Scans (a cell's unshaped or shaped) whose verified slews contradicted the screen, and
+        were run again by the engine alone (:mod:`crane_advisor.envelope.screening`).
     """
 
     crane: str
@@ -305,6 +351,11 @@ class Envelope(_Model):
     max_speed_deg_s: float
     settings: EnvelopeSettings
     rows: list[EnvelopeRow]
+    reference_slews: int = Field(default=0, description="slews the scans asked of the engine (every reported"
+                                 " number is one of them)")
+    screen_slews: int = Field(default=0, description="slews the scans asked of the screen's engine")
+    screen_misses: int = Field(default=0, description="scans a verified slew contradicted: run again by the engine"
+                               " alone")
     simulations: int = Field(default=0, exclude=True, description="simulations run in this call")
     cached: int = Field(default=0, exclude=True, description="simulations read from the cache")
     repeated: int = Field(default=0, exclude=True, description="repeats of a simulation within this call")

@@ -16,7 +16,8 @@ from crane_advisor.dynamics.commands import CommandKind
 from crane_advisor.dynamics.outcome import Outcome
 from crane_advisor.dynamics.side_load import AdviceLimit
 from crane_advisor.envelope.cache import SimRecord, _python_warning
-from crane_advisor.envelope.scan import round_speed, scan_budget, scan_max_safe_speed
+from crane_advisor.envelope.scan import round_speed, scan_budget, scan_max_safe_speed, walk_budget, walk_speeds
+from crane_advisor.envelope.screening import screened_scan
 from crane_advisor.envelope.settings import EnvelopeRow, EnvelopeSettings, FailurePoint, ScanResult
 
 __all__ = ["Task", "Counter", "SEED_ACCEPTS", "is_safe", "lookup", "run_scan", "task_budget"]
@@ -111,8 +112,9 @@ class Task:
 
 def task_budget(task: Task, settings: EnvelopeSettings) -> int:
     """Most simulations :func:`run_scan` usually asks for in ``task``: its scan's budget
-    (:func:`.scan.scan_budget`, the failure map's slews included when unshaped), and with
-    ``settings.early_stop`` the slew at the speed found simulated again to its end. A scan
+    (:func:`.scan.scan_budget`, the failure map's slews included when unshaped), with
+    ``settings.early_stop`` the slew at the speed found simulated again to its end, and with a
+    screen its walk (:func:`.scan.walk_budget`). A screen miss, too, runs past it. A scan
     whose early stops were proven wrong is run again, past this budget.
 
     Parameters
@@ -127,14 +129,18 @@ def task_budget(task: Task, settings: EnvelopeSettings) -> int:
     int
     """
     unshaped = task.command is CommandKind.UNSHAPED
-    return scan_budget(settings, unshaped) + (1 if settings.early_stop else 0)
+    screen = 0 if settings.screen_engine is None else walk_budget(settings, unshaped)  # the screen's walk
+    return scan_budget(settings, unshaped) + (1 if settings.early_stop else 0) + screen
 
 
 def run_scan(task: Task, settings: EnvelopeSettings, max_speed: float,
-              simulate: Callable[[SlewCase], SimRecord]) -> dict[str, Any]:
+             simulate: Callable[[SlewCase], SimRecord],
+             screen: Callable[[SlewCase], SimRecord] | None = None) -> dict[str, Any]:
     """One task's work, in order: the failure map (unshaped only), then the scan with
     ``settings``, each slew's record from ``simulate``; ``max_speed`` is the crane's drive
-    max, deg/s.
+    max, deg/s. With ``screen`` (the screen engine's records) the scan is screened, then
+    verified (:mod:`.screening`): ``simulate`` runs only the slews that decide it, and a screen
+    miss runs the scan again with ``simulate`` alone (``"screen_miss"``).
 
     The failure map's slews are simulated to their end. With ``settings.early_stop`` the
     scan's stop once their verdict is decided (``SlewCase.early_stop``,
@@ -155,30 +161,38 @@ def run_scan(task: Task, settings: EnvelopeSettings, max_speed: float,
     max_speed : float
         deg/s.
     simulate : callable
-        A case's record.
+        A case's record, by the sweep's engine.
+    screen : callable, optional
+        A case's record, by the screen's engine (None: no screen).
 
     Returns
     -------
     dict
-        ``failure_map`` (unshaped), ``scan``, ``sims``, ``ended_early`` and, if so, ``bound_failed``.
+        ``failure_map`` (unshaped), ``scan``, ``sims`` (the engine's slews asked for),
+        ``screen_sims`` (the screen's), ``ended_early`` and, if so, ``bound_failed`` and ``screen_miss``.
     """
     plan = task.plan
     assert plan.load_kg is not None
     base = SlewCase(plan.boom_length_m, plan.radius_m, plan.load_kg, max_speed, command=task.command,
                     shaper=settings.shaper, shaper_params=settings.shaper_params, start_deg=settings.start_deg,
                     end_deg=settings.end_deg, thresholds=settings.thresholds)
-    out: dict[str, Any] = {"sims": 0, "ended_early": 0}
-    whole: dict[float, SimRecord] = {}  # speed -> a slew simulated to its end
+    out: dict[str, Any] = {"sims": 0, "screen_sims": 0, "ended_early": 0}
+    done: dict[tuple[float, bool], SimRecord] = {}  # (speed, early stop) -> its slew
 
     def run(speed: float, early: bool) -> SimRecord:
-        if speed in whole:
-            return whole[speed]
+        for kind in (False, early):  # a slew simulated to its end serves an early-stopped one too
+            if (speed, kind) in done:
+                return done[speed, kind]
         out["sims"] += 1
         record = simulate(base.with_(speed_deg_s=speed, early_stop=early))
-        if not early:
-            whole[speed] = record
+        done[speed, early] = record
         out["ended_early"] += record.decided_at_s is not None
         return record
+
+    def screened(speed: float) -> SimRecord:
+        assert screen is not None
+        out["screen_sims"] += 1
+        return screen(base.with_(speed_deg_s=speed))  # whole: the reduced-order engine has no early stop
 
     unshaped = task.command is CommandKind.UNSHAPED
     mapped = [round_speed(f * max_speed) for f in settings.speed_fractions] if unshaped else []
@@ -202,7 +216,16 @@ def run_scan(task: Task, settings: EnvelopeSettings, max_speed: float,
             record = run(speed, early=False)  # the rest's side-load bound passed the limit: the whole slew decides
         return record
 
-    speed, at_speed, limited, failure = scan_max_safe_speed(scanned, safe, max_speed, settings, also=mapped)
+    def scan(simulated: Callable[[float], SimRecord]) -> tuple[float, Any, bool, Any]:
+        return scan_max_safe_speed(simulated, safe, max_speed, settings, also=mapped)
+
+    found = None
+    if screen is not None:
+        walk = walk_speeds(max_speed, settings, also=mapped)
+        found = screened_scan(walk, screened, scanned, lambda v: run(v, early=False), safe, scan, settings, side_limit,
+                              also=mapped)
+        out["screen_miss"] = found is None
+    speed, at_speed, limited, failure = found or scan(scanned)
     if at_speed is not None and at_speed.decided_at_s is not None:
         at_speed = run(speed, early=False)
         if not safe(at_speed):
@@ -244,6 +267,7 @@ class Counter:
         self.skipped = 0  # budget of the scans that ended before using it all
         self.counts = [{"run": 0, "cached": 0, "repeat": 0} for _ in range(sweeps)]
         self.ended_early = [0] * sweeps  # scanned slews (run or cached) that ended with their verdict decided
+        self.slews = [{"reference": 0, "screen": 0, "misses": 0} for _ in range(sweeps)]  # asked for by the scans
         self.progress = progress
         self.warn = warn or _python_warning
         self.warned: list[str] = []
@@ -317,7 +341,11 @@ class Counter:
                          f" ({task.command.value}): that scan was run again with every slew to its end")
         with self._lock:
             self.ended_early[task.sweep] += out.get("ended_early", 0)
-            self.skipped += max(0, task_budget(task, settings) - out["sims"])
+            slews = self.slews[task.sweep]
+            slews["reference"] += out["sims"]
+            slews["screen"] += out.get("screen_sims", 0)
+            slews["misses"] += bool(out.get("screen_miss"))
+            self.skipped += max(0, task_budget(task, settings) - out["sims"] - out.get("screen_sims", 0))
             self._report()
 
     def _report(self) -> None:

@@ -1,0 +1,81 @@
+"""Screened against reference-only envelopes (issue 25): the reduced-order engine screens,
+PyBullet verifies (:mod:`crane_advisor.envelope.screening`). For each crane, the whole
+envelope (every boom, every chart radius, unshaped and shaped, default settings, no cache,
+``--jobs 2``) screened and with ``screen=False``, in the same run, against a bare PyBullet
+loop timed there (the yardstick: 2 M steps of a box resting on a plane, the issue's): rows
+identical, the time ratio, the fraction of the slews that were reference runs, the screen misses.
+
+    python benchmarks/bench_screening.py [--spec lab-crane.yaml ...] [--boom-length L] [--jobs 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+from crane_advisor import load_spec
+from crane_advisor.envelope import EnvelopeSettings, compute_envelope
+
+ROOT = Path(__file__).resolve().parents[1]
+SPECS = ("lab-crane.yaml", "at-60t.yaml", "ltm-1050-3.1.yaml")
+
+
+def bare_loop_seconds(steps: int = 2_000_000) -> float:
+    """The yardstick: seconds for ``steps`` bare ``stepSimulation`` calls, a box resting on a plane."""
+    import pybullet as pb
+
+    client = pb.connect(pb.DIRECT)
+    try:
+        pb.setGravity(0, 0, -9.81, physicsClientId=client)
+        plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=client)
+        pb.createMultiBody(0, plane, physicsClientId=client)
+        box = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[0.5, 0.5, 0.5], physicsClientId=client)
+        pb.createMultiBody(1.0, box, basePosition=[0, 0, 0.5], physicsClientId=client)
+        start = time.perf_counter()
+        for _ in range(steps):
+            pb.stepSimulation(physicsClientId=client)
+        return time.perf_counter() - start
+    finally:
+        pb.disconnect(client)
+
+
+def rows_json(envelope: object) -> list[str]:
+    """Each row as JSON, for an exact comparison."""
+    return [json.dumps(r.model_dump(mode="json"), sort_keys=True) for r in envelope.rows]  # type: ignore[attr-defined]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--spec", action="append", help="spec files in crane_specs/ (default: the three)")
+    parser.add_argument("--boom-length", type=float, action="append", help="only these booms, m (default: all)")
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--scan-step", type=float, default=0.05)
+    args = parser.parse_args()
+    yardstick = bare_loop_seconds()
+    print(f"yardstick (bare PyBullet loop): {yardstick:.2f} s", flush=True)
+    for name in args.spec or SPECS:
+        spec = load_spec(ROOT / "crane_specs" / name)
+        lengths = tuple(args.boom_length) if args.boom_length else None
+        runs = {}
+        for screen in (True, False):
+            settings = EnvelopeSettings(boom_lengths_m=lengths, screen=screen, scan_step=args.scan_step,
+                                        resolution=min(0.01, args.scan_step))
+            start = time.perf_counter()
+            envelope = compute_envelope(spec, settings, jobs=args.jobs, cache_dir=None)
+            runs[screen] = (time.perf_counter() - start, envelope)
+        (fast_s, fast), (ref_s, ref) = runs[True], runs[False]
+        cells = sum(r.simulated for r in fast.rows)
+        share = fast.reference_slews / ref.reference_slews
+        print(f"{spec.name}: {cells} simulated cells, scan step {args.scan_step:g}, --jobs {args.jobs}")
+        print(f"  screened:       {fast_s:7.1f} s = {fast_s / yardstick:5.1f} yardsticks; {fast.reference_slews}"
+              f" reference slews, {fast.screen_slews} screen slews, {fast.screen_misses} screen misses")
+        print(f"  reference only: {ref_s:7.1f} s = {ref_s / yardstick:5.1f} yardsticks; {ref.reference_slews}"
+              f" reference slews")
+        print(f"  time ratio {fast_s / ref_s:.2f}; reference slews {100 * share:.1f} % of the reference-only run's;"
+              f" rows identical: {rows_json(fast) == rows_json(ref)}", flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,179 @@
+"""Screen, then verify: the reduced-order engine walks a scan, the reference engine runs only
+the slews that decide it (issue 25's multi-fidelity scan).
+
+The reference-only scan (:func:`.scan.scan_max_safe_speed`) walks up the scan speeds to the
+first failure and bisects below it; its answer depends on the reference verdicts at the
+walked speeds and at the bisection's. Screened, the walk is first taken by the screen (the
+reduced-order engine, whole slews) up to its first failure, then:
+
+* **Verified** by the reference engine, in walk order: the screen's first failure and the two
+  walked speeds below it (the bracket around the threshold, and the found speed's neighbours),
+  every speed the caller simulated anyway (the failure map's), and every walked speed whose
+  screened slew came within the stated margin of failure: its least stability margin below
+  the verdict's threshold + ``screen_margin`` (:data:`~.settings.SCREEN_MARGIN`), or with a
+  side-load limit, its peak side load at :data:`~.settings.SCREEN_SIDE_LOAD_FRACTION` of it or
+  more.
+* **Trusted**: every other walked speed below the screen's first failure keeps the screen's
+  verdict (safe). The bisection is the reference engine's alone, and so is every slew whose
+  numbers are reported (the failure map, the slew at the speed found, the failure above it).
+* **A screen miss**: a verified slew whose verdict differs from the screen's, or whose least
+  margin differs from the screen's by more than ``screen_tolerance``
+  (:data:`~.settings.SCREEN_TOLERANCE`, either way). A verified slew that ended early has its
+  margin as a lower bound (:mod:`crane_advisor.dynamics.rest_bound`): when that bound is more
+  than the tolerance below the screen's margin, the slew is simulated again to its end and its
+  own margin compared (on the lab crane's 0.9144 m boom, 3 of 14 scans had such a bound, 0.17
+  to 0.21 against the screen's 0.32 to 0.35, the whole slews' within 0.02 of it). The cell's
+  scan is then run by the reference engine alone, its verified slews reused.
+
+The error model is this one stated bound: the screen's margin is taken to be at most
+``screen_margin`` above the reference engine's at any speed of the cell, and a cell whose
+verified slews show more than ``screen_tolerance`` (below it) falls back. With no miss, the
+reference engine's verdicts at the verified speeds are the screen's, so the walk stops at the
+same first failure as the reference-only walk would, provided every trusted speed is safe in
+the reference engine too (the bound); from there the scan is the reference-only scan's, slew
+for slew. The rows are then identical to a reference-only run's (tests/test_screening.py on
+the lab crane, benchmarks/bench_screening.py on whole envelopes). No brackets are narrowed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from crane_advisor.envelope.cache import SimRecord
+from crane_advisor.envelope.settings import SCREEN_SIDE_LOAD_FRACTION, EnvelopeSettings
+
+__all__ = ["verified_speeds", "contradicts", "screened_scan"]
+
+#: What a scan returns: (speed, result at it, limited, failure above it), :func:`.scan.scan_max_safe_speed`.
+ScanOutcome = tuple[float, Any, bool, Any]
+
+
+def verified_speeds(walk: Sequence[float], screened: dict[float, SimRecord], safe: Callable[[SimRecord], bool],
+                    settings: EnvelopeSettings, side_limit_n: float | None, also: Sequence[float] = ()) -> list[float]:
+    """The walked speeds the reference engine runs, in walk order (module docstring).
+
+    Parameters
+    ----------
+    walk : sequence of float
+        The scan's walked speeds, rising, deg/s (:func:`.scan.walk_speeds`).
+    screened : dict of float to SimRecord
+        The screen's slews, by speed: the walk's up to its first failure (all of them, when none failed).
+    safe : callable
+        A slew's verdict.
+    settings : EnvelopeSettings
+        The thresholds and the screen's margin.
+    side_limit_n : float or None
+        The boom's side-load limit the scan keeps to, N (None: none).
+    also : sequence of float
+        Speeds simulated by the reference engine anyway (deg/s): verified too.
+
+    Returns
+    -------
+    list of float
+        deg/s.
+
+    Examples
+    --------
+    >>> from crane_advisor.dynamics.outcome import Outcome
+    >>> def slew(margin):
+    ...     return SimRecord(outcome=Outcome.OK if margin > 0 else Outcome.TIPPED, tipped=margin <= 0,
+    ...                      reached_target=True, min_stability_margin=margin, peak_swing_deg=1.0,
+    ...                      peak_side_load_n=0.0, completion_time_s=1.0, residual_swing_deg=0.1, refined=False,
+    ...                      unresolved=False)
+    >>> margins = {1.0: 0.9, 2.0: 0.8, 3.0: 0.3, 4.0: 0.7, 5.0: 0.6, 6.0: 0.5, 7.0: 0.0}
+    >>> screened = {v: slew(m) for v, m in margins.items()}
+    >>> verified_speeds(list(margins) + [8.0], screened, lambda r: r.outcome is Outcome.OK, EnvelopeSettings(), None)
+    [3.0, 5.0, 6.0, 7.0]
+    """
+    count = len(screened)
+    first_failure = next((n for n, v in enumerate(walk[:count]) if not safe(screened[v])), count - 1)
+    threshold = max(settings.thresholds) + settings.screen_margin
+    out = []
+    for n, speed in enumerate(walk[:first_failure + 1]):
+        record = screened[speed]
+        near = (record.min_stability_margin < threshold
+                or (side_limit_n is not None and record.peak_side_load_n >= SCREEN_SIDE_LOAD_FRACTION * side_limit_n))
+        if near or n >= first_failure - 2 or speed in also:
+            out.append(speed)
+    return out
+
+
+def contradicts(screen: SimRecord, reference: SimRecord, safe: Callable[[SimRecord], bool],
+                settings: EnvelopeSettings) -> bool:
+    """Whether a verified slew contradicts the screen: another verdict, or a least stability
+    margin off by more than ``settings.screen_tolerance`` either way.
+
+    Parameters
+    ----------
+    screen, reference : SimRecord
+        The same slew, screened and verified.
+    safe : callable
+        A slew's verdict.
+    settings : EnvelopeSettings
+        The screen's tolerance.
+
+    Returns
+    -------
+    bool
+    """
+    return (safe(screen) != safe(reference)
+            or abs(screen.min_stability_margin - reference.min_stability_margin) > settings.screen_tolerance)
+
+
+def screened_scan(walk: Sequence[float], screen: Callable[[float], SimRecord], reference: Callable[[float], SimRecord],
+                  whole: Callable[[float], SimRecord], safe: Callable[[SimRecord], bool],
+                  scan: Callable[[Callable[[float], SimRecord]], ScanOutcome], settings: EnvelopeSettings,
+                  side_limit_n: float | None, also: Sequence[float] = ()) -> ScanOutcome | None:
+    """The scan screened then verified (module docstring); None for a screen miss (the caller
+    scans with the reference engine alone).
+
+    Parameters
+    ----------
+    walk : sequence of float
+        The scan's walked speeds, rising, deg/s.
+    screen : callable
+        Speed (deg/s) -> the screen's slew.
+    reference : callable
+        Speed (deg/s) -> the reference engine's scanned slew (it may end early).
+    whole : callable
+        Speed (deg/s) -> the reference engine's slew simulated to its end.
+    safe : callable
+        A slew's verdict.
+    scan : callable
+        Runs the scan (:func:`.scan.scan_max_safe_speed`) on the speed -> slew it is given.
+    settings : EnvelopeSettings
+        The thresholds, the screen's margin and tolerance.
+    side_limit_n : float or None
+        The boom's side-load limit the scan keeps to, N (None: none).
+    also : sequence of float
+        Speeds simulated by the reference engine anyway (deg/s).
+
+    Returns
+    -------
+    tuple or None
+        What ``scan`` returned, every slew in it the reference engine's; None for a miss.
+    """
+    screened: dict[float, SimRecord] = {}
+    for speed in walk:
+        screened[speed] = screen(speed)
+        if not safe(screened[speed]):
+            break
+    verified = verified_speeds(walk, screened, safe, settings, side_limit_n, also)
+    for speed in verified:
+        record = reference(speed)
+        if (record.decided_at_s is not None
+                and screened[speed].min_stability_margin - record.min_stability_margin > settings.screen_tolerance):
+            record = whole(speed)  # its margin a bound below the screen's: the whole slew's decides
+        if contradicts(screened[speed], record, safe, settings):
+            return None
+    trusted = {speed: screened[speed] for speed in screened if speed not in verified}
+
+    def walked(speed: float) -> SimRecord:
+        return trusted[speed] if speed in trusted else reference(speed)
+
+    outcome = scan(walked)
+    reported = (outcome[1], outcome[3])
+    if any(r is not None and any(r is t for t in trusted.values()) for r in reported):
+        return None  # never reached with a trusted slew below the screen's first failure: a miss all the same
+    return outcome
