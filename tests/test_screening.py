@@ -1,0 +1,149 @@
+"""Screen, then verify (crane_advisor.envelope.screening): against the reference-only scan as
+the independent truth. On made-up engines whose margins are known in closed form: the screened
+scan's answer is the reference-only one, with fewer reference slews, when the screen is within
+its tolerance, and falls back (a screen miss, the same answer) when a verified slew contradicts
+it; on the lab crane with PyBullet and the reduced-order engine: the rows of a screened envelope
+are those of a reference-only one, exactly."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from crane_advisor import parse_spec
+from crane_advisor.dynamics.case import SlewCase
+from crane_advisor.dynamics.commands import CommandKind
+from crane_advisor.dynamics.outcome import Outcome
+from crane_advisor.envelope import EnvelopeRow, EnvelopeSettings, compute_envelope
+from crane_advisor.envelope.cache import SimRecord
+from crane_advisor.envelope.screening import verified_speeds
+from crane_advisor.envelope.work import Task, is_safe, run_scan
+
+from .conftest import LAB, spec_data
+
+MAX_SPEED = 10.0  # deg/s, the made-up drive's
+PLAN = EnvelopeRow(boom_length_m=0.9144, radius_m=0.6, load_kg=0.45, rated_load_kg=0.5)
+#: The made-up reference engine's margin falls linearly to 0 at 10.2 deg/s, where it tips.
+TIPS_AT = 10.2
+
+
+def margin(speed: float) -> float:
+    """The made-up reference engine's least stability margin at ``speed`` deg/s."""
+    return 1.0 - speed / TIPS_AT
+
+
+def record(m: float, bound: float | None = None) -> SimRecord:
+    """A slew with least margin ``m``, tipped at or below 0; ended early when its margin is a
+    lower ``bound`` (the verdict stays that of ``m``)."""
+    return SimRecord(outcome=Outcome.OK if m > 0 else Outcome.TIPPED, tipped=m <= 0, reached_target=True,
+                     min_stability_margin=m if bound is None else bound, peak_swing_deg=m, peak_side_load_n=0.0,
+                     completion_time_s=9.0 - m, residual_swing_deg=0.1, refined=False, unresolved=False,
+                     decided_at_s=None if bound is None else 2.0)
+
+
+class Engine:
+    """A made-up engine: ``margin(speed) + offset(speed)``; it counts the slews asked of it."""
+
+    def __init__(self, offset=lambda v: 0.0, bound: float = 0.0) -> None:
+        self.offset, self.bound, self.asked = offset, bound, []
+
+    def __call__(self, case: SlewCase) -> SimRecord:
+        self.asked.append((case.speed_deg_s, case.early_stop))
+        m = margin(case.speed_deg_s) + self.offset(case.speed_deg_s)
+        if case.early_stop and m > 0 and self.bound:  # ended early: its margin a lower bound, ``bound`` below
+            return record(m, bound=m - self.bound)
+        return record(m)
+
+
+def scans(command: CommandKind, screen: Engine, reference_kw: dict | None = None, **settings_kw):
+    """The reference-only scan and the screened one of the same made-up cell, and the screened one's engines."""
+    settings = EnvelopeSettings(**settings_kw)
+    task = Task(0, 0, PLAN, command)
+    alone = run_scan(task, settings, MAX_SPEED, Engine(**(reference_kw or {})))
+    reference = Engine(**(reference_kw or {}))
+    screened = run_scan(task, settings, MAX_SPEED, reference, screen)
+    return alone, screened, reference
+
+
+@pytest.mark.parametrize("command", [CommandKind.UNSHAPED, CommandKind.SHAPED])
+def test_a_screen_within_its_tolerance_gives_the_reference_answer_with_fewer_reference_slews(command):
+    """The screen 0.01 above the reference everywhere (within the tolerance, 0.1): no miss, the
+    same scan (and failure map), and the reference engine ran only the verified speeds (screen
+    margin below 0.35), the bracket, the failure map's and the bisection's."""
+    alone, screened, reference = scans(command, Engine(lambda v: 0.01))
+    assert screened["scan"] == alone["scan"] and screened.get("failure_map") == alone.get("failure_map")
+    assert not screened["screen_miss"] and screened["screen_sims"] > 0
+    assert alone["scan"].limited_by is Outcome.TIPPED and 10.0 < alone["scan"].max_safe_speed_deg_s < TIPS_AT
+    assert screened["sims"] < alone["sims"]
+    walked = {v for v, _ in reference.asked if v % 0.5 == 0 and v <= 10.5}  # the scan speeds it ran
+    near = {round(k * 0.5, 9) for k in range(1, 22) if margin(k * 0.5) + 0.01 < 0.35}  # above 6.6 deg/s
+    mapped = {5.0, 7.5, 10.0} if command is CommandKind.UNSHAPED else set()
+    assert walked == near | {9.5, 10.0, 10.5} | mapped  # 9.5 and 10: the two below the screen's first failure
+    assert all(v > 6.6 or v in mapped for v, _ in reference.asked)
+
+
+@pytest.mark.parametrize("offset, why", [
+    (lambda v: 0.15 if 8.0 < v < 9.5 else 0.0, "a verified margin 0.15 off"),
+    (lambda v: -0.2 if v >= 9.0 else 0.0, "the screen tips at 9.5 deg/s, the reference does not"),
+    (lambda v: 0.05 if v >= 9.9 else 0.0, "the screen is safe at 10 deg/s, the reference tips"),
+])
+def test_a_verified_slew_that_contradicts_the_screen_is_a_miss_and_the_reference_alone_scans(offset, why):
+    alone, screened, _ = scans(CommandKind.UNSHAPED, Engine(offset))
+    assert screened["screen_miss"], why
+    assert screened["scan"] == alone["scan"] and screened["failure_map"] == alone["failure_map"]
+
+
+def test_an_early_stop_bound_below_the_screen_is_judged_on_the_whole_slew():
+    """A verified slew that ended early with its margin bound 0.3 below the truth is simulated to
+    its end, and that slew (within the tolerance) decides: no miss, the same answer."""
+    alone, screened, reference = scans(CommandKind.SHAPED, Engine(lambda v: 0.01), {"bound": 0.3})
+    assert not screened["screen_miss"] and screened["scan"] == alone["scan"]
+    assert any(not early for _, early in reference.asked[:-1])  # a whole slew before the one at the speed found
+
+
+def test_the_stated_margin_decides_which_speeds_are_verified():
+    """A wider margin verifies more speeds; none is trusted at or above the screen's first failure."""
+    screened = {round(k * 0.5, 9): record(margin(k * 0.5)) for k in range(1, 22)}
+    walk = sorted(screened)
+
+    def safe(r):
+        return is_safe(r)
+
+    narrow = verified_speeds(walk, screened, safe, EnvelopeSettings(screen_margin=0.2, screen_tolerance=0.1), None)
+    wide = verified_speeds(walk, screened, safe, EnvelopeSettings(screen_margin=0.6, screen_tolerance=0.1), None)
+    assert set(narrow) < set(wide) and max(narrow) == max(wide) == 10.5
+    assert min(narrow) == 8.5 and min(wide) == 4.5  # the first with margin below 0.2 (0.167) and 0.6 (0.559)
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("screen_margin", 1.0, "screen margin: must lie in (0, 1)"),
+    ("screen_tolerance", 0.35, "screen tolerance: must lie in (0, screen margin = 0.35)"),
+])
+def test_the_screen_parameters_are_checked(field, value, message):
+    with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        EnvelopeSettings(**{field: value})
+
+
+def small_spec():
+    data = spec_data(LAB)
+    data["chart"]["radii"] = [0.4, 0.6, 0.7]
+    return parse_spec(data)
+
+
+def test_the_lab_crane_screened_has_the_reference_only_rows():
+    """Three cells of the lab crane (boom 0.9144 m: one that tips below the drive max, two above
+    it), default settings, PyBullet verifying the reduced-order engine: the rows are those of
+    PyBullet alone, float for float, with fewer PyBullet slews; none missed."""
+    spec = small_spec()
+    screened = compute_envelope(spec, EnvelopeSettings(boom_lengths_m=(0.9144,)), jobs=1)
+    alone = compute_envelope(spec, EnvelopeSettings(boom_lengths_m=(0.9144,), screen=False), jobs=1)
+    rows = [json.dumps(r.model_dump(mode="json")) for r in screened.rows]
+    assert rows == [json.dumps(r.model_dump(mode="json")) for r in alone.rows]
+    assert sum(r.simulated for r in screened.rows) == 3
+    assert screened.screen_misses == 0 and alone.screen_slews == 0 and screened.screen_slews > 0
+    assert alone.reference_slews == alone.simulations + alone.repeated
+    assert screened.reference_slews < 0.75 * alone.reference_slews
+    data = screened.to_dict()
+    assert (data["reference_slews"], data["screen_slews"], data["screen_misses"]) == (
+        screened.reference_slews, screened.screen_slews, 0)
