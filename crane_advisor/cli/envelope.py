@@ -92,6 +92,7 @@ def envelope(
     reserve: Annotated[float | None, typer.Option("--reserve", help="Scan with the advice's criterion: a speed is safe only when the stability margin keeps this fraction of the static margin (no pad lifts off), as report and lift use (0.25). Default: the seed's criterion, no tip-over (a lift-off is allowed: not advice).", metavar="F")] = None,
     slope: SlopeOpt = None,
     slope_toward: SlopeTowardOpt = None,
+    no_screen: Annotated[bool, typer.Option("--no-screen", help="Run every scanned slew on --engine (the same rows, slower). By default the reduced-order engine screens each scan and --engine runs only the slews that decide it: the bracket around each threshold, the failure map and every speed the screen finds near failure; a contradicted cell is rescanned on --engine alone.")] = False,
 ) -> None:
     """Dynamic safe-speed envelope: for every chart cell at its rated load, the failure
     map (unshaped 90 deg slews at fractions of max speed) and the maximum safe slew speed
@@ -131,7 +132,7 @@ def envelope(
                 crane, boom_length, engine=engine, load_fraction=load_fraction,
                 speed_fractions=_fractions(speed_fractions), scan_step=scan_step, resolution=resolution,
                 scan_limit=scan_limit, shaper=shaper_type, shaper_params=tuple(shaper_params(shaper_type, dl=dl).items()),
-                early_stop=not no_early_stop, reserve=reserve,
+                early_stop=not no_early_stop, reserve=reserve, screen=not no_screen,
             )
         except CraneAdvisorError as error:
             raise (type(error)(f"{path}: {error}") if fleet else error) from None
@@ -336,6 +337,14 @@ def _run_envelopes(sweeps: list[tuple["Crane", "EnvelopeSettings"]], jobs: int |
     where = "" if scheduler is None else f" on {'a local cluster' if scheduler == 'local' else scheduler}"
     ended = f"; {early} scanned slews ended once their verdict was decided" if early else ""
     err.print(f"{run} simulations run{where}, {source}, {repeated} repeated within this run{ended}", highlight=False)
+    screen = [r for r in results if r.settings.screen_engine is not None]
+    if screen:
+        engines = ", ".join(sorted({r.settings.engine.value for r in screen}))
+        reference, screened, misses = (sum(getattr(r, name) for r in screen)
+                                       for name in ("reference_slews", "screen_slews", "screen_misses"))
+        err.print(f"screened: {screened} reduced-order slews, {reference} {engines} slews (every number shown is"
+                  f" one), {misses} screen {'miss' if misses == 1 else 'misses'} (rescanned on {engines} alone)",
+                  highlight=False)
     return results
 
 

@@ -21,7 +21,7 @@ from crane_advisor.core.display import (
 )
 from crane_advisor.core.formatting import fmt_length, fmt_mass
 from crane_advisor.dynamics.drive_loop import drive_torque
-from crane_advisor.envelope import EnvelopeRow, NotSimulated, code_version
+from crane_advisor.envelope import Envelope, EnvelopeRow, NotSimulated, code_version
 from crane_advisor.report import outcome_style
 from crane_advisor.report.advisory import RowAdvice, RowStatus
 from crane_advisor.report.chart_text import chart_table
@@ -82,6 +82,7 @@ def title_section(ctx: Layout) -> list:
         ("Speed scan", f"failure map at {', '.join(fmt_percent(f) for f in s.speed_fractions)} of the drive max;"
          f" safe-speed scan in steps of {fmt_percent(s.scan_step)}, resolution {fmt_percent(s.resolution)},"
          f" up to {s.scan_limit:g} x drive max = {fmt_speed(scan_top)}"),
+        ("Screening", _screening(env, a.engine.value)),
         ("Shaper", f"{a.shaper.name.upper()}" + "".join(f", {k} {v:g}" for k, v in s.shaper_params)
          + " (see the shaper card)"),
     ]
@@ -106,6 +107,18 @@ def title_section(ctx: Layout) -> list:
                  "5. Assumptions and limits"):
         story.append(p(escape(line), st["bullet"]))
     return story
+
+
+def _screening(env: Envelope, engine: str) -> str:
+    """How the envelope's slews were split between the screen and the engine, in words."""
+    if env.settings.screen_engine is None:
+        return f"none: every slew simulated by {engine}"
+    misses = f"{env.screen_misses} screen {'miss' if env.screen_misses == 1 else 'misses'}"
+    return (f"the reduced-order engine screened each scan ({env.screen_slews} slews) and {engine} simulated the"
+            f" {env.reference_slews} slews that decide it (the bracket around each threshold, the failure map, every"
+            f" speed the screen found within {env.settings.screen_margin:g} of the static margin of failure); every"
+            f" number here is a {engine} run. {misses}: scans whose {engine} slews contradicted the screen (another"
+            f" verdict, or a margin off by more than {env.settings.screen_tolerance:g}), rescanned on {engine} alone")
 
 
 def _names(rows: list[RowAdvice], ctx: Layout) -> str:
