@@ -392,3 +392,30 @@ def test_a_fleet_on_a_real_scheduler_equals_the_local_pool(cli, scheduler, fleet
             for extra in (["--jobs", "1"], ["--scheduler", scheduler])]
     assert runs[0][0] == runs[1][0] == 0, runs[1][2]
     assert runs[0][1] == runs[1][1]
+
+
+@needs_dask
+def test_a_screened_fleet_is_the_same_on_the_local_pool_and_a_local_cluster_with_one_progress():
+    """Three cranes and configurations, PyBullet verifying the reduced-order engine's screen: the
+    local pool (2 processes) and a local cluster (2 workers) give byte-identical envelopes with
+    the same split of slews, and the fleet's progress is one fixed total, reached at the end."""
+    data = spec_data(LAB)
+    data["chart"]["radii"] = [0.6, 0.7]
+    lab = parse_spec(data)
+    data["name"] = "Lab crane, rigged"
+    data["configurations"] = [{"name": "full"}, {"name": "front", "working_range": [-90, 90]}]
+    rigged = parse_spec(data)
+    from crane_advisor.envelope import compute_envelopes
+    from crane_advisor.statics.crane import Crane
+
+    sweeps = [(Crane.from_spec(lab), BULLET), *((Crane.from_spec(rigged, c), BULLET) for c in ("full", "front"))]
+    runs = {}
+    for name, kw in (("pool", {}), ("dask", {"scheduler": "local"})):
+        seen: list[tuple[int, int]] = []
+        runs[name] = compute_envelopes(sweeps, jobs=2, cache_dir=None, progress=lambda d, t: seen.append((d, t)), **kw)
+        assert len({t for _, t in seen}) == 1 and seen[-1][0] == seen[-1][1], name
+        assert all(a <= b for (a, _), (b, _) in zip(seen, seen[1:])), name
+    for pool, dask in zip(runs["pool"], runs["dask"], strict=True):
+        assert same(pool, dask)
+        assert pool.screen_slews > 0 and (pool.reference_slews, pool.screen_slews, pool.screen_misses) == (
+            dask.reference_slews, dask.screen_slews, dask.screen_misses)
