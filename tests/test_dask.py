@@ -412,7 +412,8 @@ def test_a_screened_fleet_is_the_same_on_the_local_pool_and_a_local_cluster_with
     runs = {}
     for name, kw in (("pool", {}), ("dask", {"scheduler": "local"})):
         seen: list[tuple[int, int]] = []
-        runs[name] = compute_envelopes(sweeps, jobs=2, cache_dir=None, progress=lambda d, t: seen.append((d, t)), **kw)
+        runs[name] = compute_envelopes(sweeps, jobs=2, cache_dir=None,
+                                       progress=lambda d, t, seen=seen: seen.append((d, t)), **kw)
         assert len({t for _, t in seen}) == 1 and seen[-1][0] == seen[-1][1], name
         assert all(a <= b for (a, _), (b, _) in zip(seen, seen[1:])), name
     for pool, dask in zip(runs["pool"], runs["dask"], strict=True):

@@ -26,6 +26,7 @@ from crane_advisor.cli.options import (
     optional_quantity,
     print_json,
     quantity,
+    warning,
     written,
 )
 from crane_advisor.core.formatting import Units
@@ -173,17 +174,24 @@ def _check(crane: "Crane", request: "LiftRequest") -> "Lift":
     """check_lift with a progress bar on stderr; Ctrl-C exits 130."""
     from rich.progress import BarColumn, Progress, TaskProgressColumn, TextColumn, TimeElapsedColumn
 
+    from crane_advisor.envelope.cache import default_cache_dir
     from crane_advisor.lift.check import check_lift
 
     err = err_console()
+    warnings: list[str] = []  # cache problems, said once the progress bar is gone
     with Progress(TextColumn("slews"), BarColumn(), TaskProgressColumn(), TimeElapsedColumn(),
                   console=err, transient=True, disable=not err.is_terminal) as bar:  # in a pipe: no bar
         task = bar.add_task("slews", total=None)
         try:
-            return check_lift(crane, request,
-                              progress=lambda done, total: bar.update(task, completed=done, total=total))
+            result = check_lift(crane, request,
+                                progress=lambda done, total: bar.update(task, completed=done, total=total),
+                                cache_dir=default_cache_dir(), warn=warnings.append)
         except KeyboardInterrupt:
-            pass
+            result = None
+    for message in warnings:
+        warning(message)
+    if result is not None:
+        return result
     typer.echo("interrupted: the lift was not checked", err=True)
     raise typer.Exit(130)
 

@@ -356,6 +356,31 @@ class ResultCache:
         -------
         SimRecord or None
         """
+        row = self.get_text(key)
+        if row is None:
+            return None
+        try:
+            if not isinstance(row, bytes | str):
+                raise TypeError(type(row).__name__)
+            return SimRecord.model_validate_json(row, strict=True)
+        except (ValidationError, TypeError, ValueError):
+            self.bad_row()
+            return None
+
+    def get_text(self, key: str) -> Any:
+        """The stored value of ``key`` as it is in the database (None if absent or the cache cannot
+        be read); the caller validates it (:meth:`get` as a :class:`SimRecord`).
+
+        Parameters
+        ----------
+        key : str
+            The key.
+
+        Returns
+        -------
+        object or None
+            Normally bytes.
+        """
         db = self._connect()
         if db is None:
             return None
@@ -364,18 +389,14 @@ class ResultCache:
         except sqlite3.Error as error:
             self._give_up(f"the result cache {self.path} cannot be read ({_reason(error)}); {_NOT_KEPT}")
             return None
-        if row is None:
-            return None
-        try:
-            if not isinstance(row[0], bytes | str):
-                raise TypeError(type(row[0]).__name__)
-            return SimRecord.model_validate_json(row[0], strict=True)
-        except (ValidationError, TypeError, ValueError):
-            if not self._bad_rows:
-                self._bad_rows = True
-                self.warn(f"the result cache {self.path} holds rows that are not valid results;"
-                          " they are simulated again and replaced")
-            return None
+        return None if row is None else row[0]
+
+    def bad_row(self) -> None:
+        """Report, once, that a stored value was not a valid result (it is simulated again)."""
+        if not self._bad_rows:
+            self._bad_rows = True
+            self.warn(f"the result cache {self.path} holds rows that are not valid results;"
+                      " they are simulated again and replaced")
 
     def put(self, key: str, record: SimRecord) -> None:
         """Store ``record`` under ``key`` (committed at once); a failed write gives up
@@ -388,11 +409,23 @@ class ResultCache:
         record : SimRecord
             The simulation's record.
         """
+        self.put_text(key, record.model_dump_json())
+
+    def put_text(self, key: str, text: str) -> None:
+        """Store ``text`` under ``key``, as :meth:`put` does a record's JSON.
+
+        Parameters
+        ----------
+        key : str
+            The key.
+        text : str
+            JSON.
+        """
         db = self._connect()
         if db is None:
             return
         try:
-            db.execute("INSERT OR REPLACE INTO sims (key, result) VALUES (?, ?)", (key, record.model_dump_json()))
+            db.execute("INSERT OR REPLACE INTO sims (key, result) VALUES (?, ?)", (key, text))
         except sqlite3.Error as error:
             self._give_up(f"the result cache {self.path} cannot be written ({_reason(error)});"
                           " results are not kept on disk for the rest of this run")

@@ -38,26 +38,47 @@ the lab crane, benchmarks/bench_screening.py on whole envelopes). No brackets ar
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, Protocol, TypeVar
 
-from crane_advisor.envelope.cache import SimRecord
 from crane_advisor.envelope.settings import SCREEN_SIDE_LOAD_FRACTION, EnvelopeSettings
 
-__all__ = ["verified_speeds", "contradicts", "screened_scan"]
+__all__ = ["Slew", "verified_speeds", "contradicts", "screened_scan"]
 
 #: What a scan returns: (speed, result at it, limited, failure above it), :func:`.scan.scan_max_safe_speed`.
 ScanOutcome = tuple[float, Any, bool, Any]
 
 
-def verified_speeds(walk: Sequence[float], screened: dict[float, SimRecord], safe: Callable[[SimRecord], bool],
-                    settings: EnvelopeSettings, side_limit_n: float | None, also: Sequence[float] = ()) -> list[float]:
+class Slew(Protocol):
+    """What the screen compares of a slew: an envelope's record
+    (:class:`~crane_advisor.envelope.cache.SimRecord`) or a whole result
+    (:class:`~crane_advisor.dynamics.result.SlewResult`)."""
+
+    @property
+    def min_stability_margin(self) -> float:
+        """Least stability margin (a lower bound when ``decided_at_s`` is set)."""
+
+    @property
+    def peak_side_load_n(self) -> float:
+        """Largest boom side load at the tip, N."""
+
+    @property
+    def decided_at_s(self) -> float | None:
+        """When the slew ended early with its verdict decided, s (None: simulated to its end)."""
+
+
+S = TypeVar("S", bound=Slew)
+
+
+def verified_speeds(walk: Sequence[float], screened: dict[float, S], safe: Callable[[S], bool],
+                    settings: EnvelopeSettings, side_limit_n: float | None, also: Sequence[float] = (),
+                    threshold: float | None = None) -> list[float]:
     """The walked speeds the reference engine runs, in walk order (module docstring).
 
     Parameters
     ----------
     walk : sequence of float
         The scan's walked speeds, rising, deg/s (:func:`.scan.walk_speeds`).
-    screened : dict of float to SimRecord
+    screened : dict of float to Slew
         The screen's slews, by speed: the walk's up to its first failure (all of them, when none failed).
     safe : callable
         A slew's verdict.
@@ -67,6 +88,8 @@ def verified_speeds(walk: Sequence[float], screened: dict[float, SimRecord], saf
         The boom's side-load limit the scan keeps to, N (None: none).
     also : sequence of float
         Speeds simulated by the reference engine anyway (deg/s): verified too.
+    threshold : float, optional
+        The margin at which ``safe`` fails (default: the largest of ``settings.thresholds``).
 
     Returns
     -------
@@ -76,6 +99,7 @@ def verified_speeds(walk: Sequence[float], screened: dict[float, SimRecord], saf
     Examples
     --------
     >>> from crane_advisor.dynamics.outcome import Outcome
+    >>> from crane_advisor.envelope.cache import SimRecord
     >>> def slew(margin):
     ...     return SimRecord(outcome=Outcome.OK if margin > 0 else Outcome.TIPPED, tipped=margin <= 0,
     ...                      reached_target=True, min_stability_margin=margin, peak_swing_deg=1.0,
@@ -88,25 +112,25 @@ def verified_speeds(walk: Sequence[float], screened: dict[float, SimRecord], saf
     """
     count = len(screened)
     first_failure = next((n for n, v in enumerate(walk[:count]) if not safe(screened[v])), count - 1)
-    threshold = max(settings.thresholds) + settings.screen_margin
+    near_below = (max(settings.thresholds) if threshold is None else threshold) + settings.screen_margin
     out = []
     for n, speed in enumerate(walk[:first_failure + 1]):
         record = screened[speed]
-        near = (record.min_stability_margin < threshold
+        near = (record.min_stability_margin < near_below
                 or (side_limit_n is not None and record.peak_side_load_n >= SCREEN_SIDE_LOAD_FRACTION * side_limit_n))
         if near or n >= first_failure - 2 or speed in also:
             out.append(speed)
     return out
 
 
-def contradicts(screen: SimRecord, reference: SimRecord, safe: Callable[[SimRecord], bool],
+def contradicts(screen: S, reference: S, safe: Callable[[S], bool],
                 settings: EnvelopeSettings) -> bool:
     """Whether a verified slew contradicts the screen: another verdict, or a least stability
     margin off by more than ``settings.screen_tolerance`` either way.
 
     Parameters
     ----------
-    screen, reference : SimRecord
+    screen, reference : Slew
         The same slew, screened and verified.
     safe : callable
         A slew's verdict.
@@ -121,10 +145,11 @@ def contradicts(screen: SimRecord, reference: SimRecord, safe: Callable[[SimReco
             or abs(screen.min_stability_margin - reference.min_stability_margin) > settings.screen_tolerance)
 
 
-def screened_scan(walk: Sequence[float], screen: Callable[[float], SimRecord], reference: Callable[[float], SimRecord],
-                  whole: Callable[[float], SimRecord], safe: Callable[[SimRecord], bool],
-                  scan: Callable[[Callable[[float], SimRecord]], ScanOutcome], settings: EnvelopeSettings,
-                  side_limit_n: float | None, also: Sequence[float] = ()) -> ScanOutcome | None:
+def screened_scan(walk: Sequence[float], screen: Callable[[float], S], reference: Callable[[float], S],
+                  whole: Callable[[float], S], safe: Callable[[S], bool],
+                  scan: Callable[[Callable[[float], S]], ScanOutcome], settings: EnvelopeSettings,
+                  side_limit_n: float | None, also: Sequence[float] = (),
+                  threshold: float | None = None) -> ScanOutcome | None:
     """The scan screened then verified (module docstring); None for a screen miss (the caller
     scans with the reference engine alone).
 
@@ -148,18 +173,20 @@ def screened_scan(walk: Sequence[float], screen: Callable[[float], SimRecord], r
         The boom's side-load limit the scan keeps to, N (None: none).
     also : sequence of float
         Speeds simulated by the reference engine anyway (deg/s).
+    threshold : float, optional
+        As for :func:`verified_speeds`.
 
     Returns
     -------
     tuple or None
         What ``scan`` returned, every slew in it the reference engine's; None for a miss.
     """
-    screened: dict[float, SimRecord] = {}
+    screened: dict[float, S] = {}
     for speed in walk:
         screened[speed] = screen(speed)
         if not safe(screened[speed]):
             break
-    verified = verified_speeds(walk, screened, safe, settings, side_limit_n, also)
+    verified = verified_speeds(walk, screened, safe, settings, side_limit_n, also, threshold)
     for speed in verified:
         record = reference(speed)
         if (record.decided_at_s is not None
@@ -169,7 +196,7 @@ def screened_scan(walk: Sequence[float], screen: Callable[[float], SimRecord], r
             return None
     trusted = {speed: screened[speed] for speed in screened if speed not in verified}
 
-    def walked(speed: float) -> SimRecord:
+    def walked(speed: float) -> S:
         return trusted[speed] if speed in trusted else reference(speed)
 
     outcome = scan(walked)

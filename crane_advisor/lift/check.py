@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from pathlib import Path
 
 from crane_advisor.core.errors import InputError
 from crane_advisor.core.formatting import Units, UnitSystem
@@ -40,11 +41,13 @@ from crane_advisor.core.units import MIN_LOAD_KG
 from crane_advisor.crane_spec.provenance import RatingsSource
 from crane_advisor.dynamics.case import SlewCase
 from crane_advisor.dynamics.commands import CommandKind
+from crane_advisor.dynamics.result import SlewResult
 from crane_advisor.dynamics.side_load import DEFAULT_SOURCE, side_load_limit
 from crane_advisor.dynamics.swing import double_pendulum_frequencies, natural_frequency
-from crane_advisor.engines import open_simulator
+from crane_advisor.engines import Engine, open_simulator
 from crane_advisor.envelope import EnvelopeSettings
-from crane_advisor.envelope.scan import scan_budget
+from crane_advisor.envelope.scan import scan_budget, walk_budget
+from crane_advisor.envelope.slew_store import SlewStore
 from crane_advisor.lift.ground import pad_ground
 from crane_advisor.lift.outcome import Lift
 from crane_advisor.lift.request import Finding, LiftRequest, Note, NoteKind, Reason
@@ -70,7 +73,8 @@ __all__ = ["check_lift", "RATING_TOL_KG", "MAX_SECTOR_DEG", "check_request", "ch
 
 
 def check_lift(crane: Crane, request: LiftRequest, progress: Callable[[int, int], None] | None = None,
-               settings: EnvelopeSettings | None = None) -> Lift:
+               settings: EnvelopeSettings | None = None, cache_dir: Path | None = None,
+               warn: Callable[[str], None] | None = None) -> Lift:
     """Check one lift (module docstring).
 
     Parameters
@@ -82,7 +86,12 @@ def check_lift(crane: Crane, request: LiftRequest, progress: Callable[[int, int]
     progress : callable, optional
         ``progress(done, total)`` as slews finish; ``total`` is an upper bound, fixed.
     settings : EnvelopeSettings, optional
-        Scan step, resolution and limit (default: the envelope's).
+        Scan step, resolution and limit (default: the envelope's), and whether the reduced-order
+        engine screens the scans (by default it does, for PyBullet and MuJoCo).
+    cache_dir : Path, optional
+        The result cache's folder: each slew is read from it or kept in it (None: no cache).
+    warn : callable, optional
+        Called once with each problem of the cache (default: a warning).
 
     Returns
     -------
@@ -170,27 +179,39 @@ def check_lift(crane: Crane, request: LiftRequest, progress: Callable[[int, int]
         notes.append(Note.text("dynamic check not run: the lift is not within the chart"))
     else:
         settings = settings or EnvelopeSettings()
-        budget = 3 * scan_budget(settings, False)
+        engine = Engine(request.engine)
+        screen = Engine.PENDULUM if settings.screen and engine is not Engine.PENDULUM else None
+        budget = 3 * scan_budget(settings, False) + (0 if screen is None else walk_budget(settings, False))
         counter = SlewCounter(progress, 2 * budget * len(booms))
+        store = SlewStore(crane, cache_dir, opener=lambda e: open_simulator(e), warn=warn)
+
+        def by_engine(case: SlewCase) -> SlewResult:
+            return store.simulate(case, engine)
+
+        def by_screen(case: SlewCase) -> SlewResult:
+            assert screen is not None
+            return store.simulate(case, screen)
         try:
             # a boom between listed lengths: the spec's limit at its length (the smaller bracketing value)
             side_limit = side_load_limit(crane.level, booms, length, radius, rated)
             if side_limit.default:
                 notes.append(Note(NoteKind.SIDE_LOAD, {"newtons": side_limit.newtons, "source": DEFAULT_SOURCE}))
-            with open_simulator(request.engine) as simulator:
-                per_boom = []
-                for boom in booms:
-                    base = SlewCase(boom, radius, hanging, crane.drive.max_speed_deg_s, shaper=request.shaper,
-                                    shaper_params=request.shaper_params, start_deg=request.start_deg,
-                                    end_deg=request.end_deg, wind_force_n=wind.force_n)
-                    per_boom.append([speed_limits(crane, base.with_(command=kind), simulator, request.reserve,
-                                                  settings, counter, side_limit)
-                                     for kind in (CommandKind.UNSHAPED, CommandKind.SHAPED)])
+            per_boom = []
+            for boom in booms:
+                base = SlewCase(boom, radius, hanging, crane.drive.max_speed_deg_s, shaper=request.shaper,
+                                shaper_params=request.shaper_params, start_deg=request.start_deg,
+                                end_deg=request.end_deg, wind_force_n=wind.force_n)
+                per_boom.append([speed_limits(crane, base.with_(command=kind), None, request.reserve, settings,
+                                              counter, side_limit, simulate=by_engine,
+                                              screen=None if screen is None else by_screen)
+                                 for kind in (CommandKind.UNSHAPED, CommandKind.SHAPED)])
             # per command, the boom that allows the lower speed governs
             unshaped, shaped = (min((limits[k] for limits in per_boom), key=lambda x: x.recommended_deg_s)
                                 for k in (0, 1))
         except InputError as error:
             reasons.append(Finding(Reason.NOT_SIMULATED, {"error": str(error)}))
+        finally:
+            store.close()
         counter.finish()
         if shaped is not None and unshaped is not None and max(shaped.recommended_deg_s,
                                                                unshaped.recommended_deg_s) <= 0:

@@ -185,9 +185,12 @@ class SpeedLimits:
     at_recommended : SlewResult or None
         The simulated slew at the recommended speed (None when it is 0).
     simulations : int
-        Slews simulated.
+        Slews simulated by the engine (every number reported is one of them).
     side_load_limit : SideLoadLimit or None
         The boom's side-load limit at the tip the scans kept to (None: none).
+    screen_slews, screen_misses : int
+        Slews the reduced-order engine screened, and scans a verified slew contradicted (run
+        again by the engine alone; :mod:`crane_advisor.envelope.screening`).
     """
 
     command: CommandKind
@@ -202,6 +205,8 @@ class SpeedLimits:
     at_recommended: SlewResult | None
     simulations: int
     side_load_limit: SideLoadLimit | None = None
+    screen_slews: int = 0
+    screen_misses: int = 0
 
 
 

@@ -15,7 +15,8 @@ from crane_advisor.dynamics.result import SlewResult
 from crane_advisor.dynamics.side_load import AdviceLimit, SideLoadLimit, within
 from crane_advisor.engines import run_refined
 from crane_advisor.envelope import EnvelopeSettings
-from crane_advisor.envelope.scan import round_speed, scan_max_safe_speed
+from crane_advisor.envelope.scan import round_speed, scan_max_safe_speed, walk_speeds
+from crane_advisor.envelope.screening import screened_scan
 from crane_advisor.envelope.settings import ENGINE_ALLOWANCE
 from crane_advisor.lift.outcome import SpeedLimits
 from crane_advisor.statics.crane import Crane
@@ -152,8 +153,12 @@ class SlewCounter:
 
 
 def speed_limits(crane: Crane, case: SlewCase, simulator: Any, reserve: float, settings: EnvelopeSettings,
-                  counter: SlewCounter, side_limit: SideLoadLimit) -> SpeedLimits:
-    """The three scans of one command (reserve, lift-off, tip-over), sharing their slews.
+                 counter: SlewCounter, side_limit: SideLoadLimit,
+                 simulate: Callable[[SlewCase], SlewResult] | None = None,
+                 screen: Callable[[SlewCase], SlewResult] | None = None) -> SpeedLimits:
+    """The three scans of one command (reserve, lift-off, tip-over), sharing their slews; with
+    ``screen``, each screened then verified as the envelope's (:mod:`crane_advisor.envelope.screening`),
+    a screen miss scanned again by the engine alone.
 
     Parameters
     ----------
@@ -171,6 +176,10 @@ def speed_limits(crane: Crane, case: SlewCase, simulator: Any, reserve: float, s
         Counts the slews.
     side_limit : SideLoadLimit
         The boom's side-load limit at the tip: a speed whose slew passes it is not advised.
+    simulate : callable, optional
+        A case's whole result by the engine (default: ``simulator``'s, refined).
+    screen : callable, optional
+        A case's whole result by the screen's engine (None: no screen).
 
     Returns
     -------
@@ -179,13 +188,40 @@ def speed_limits(crane: Crane, case: SlewCase, simulator: Any, reserve: float, s
     drive_max = crane.drive.max_speed_deg_s
     memo: dict[float, SlewResult] = {}
 
+    threshold = reserve + ENGINE_ALLOWANCE
+    screened: dict[float, SlewResult] = {}
+    misses = 0
+
     def run(speed: float) -> SlewResult:
         speed = round_speed(speed)
         if speed not in memo:
-            memo[speed] = run_refined(simulator, crane, case.with_(speed_deg_s=speed,
-                                                                   thresholds=(0.0, reserve + ENGINE_ALLOWANCE)))
+            slew = case.with_(speed_deg_s=speed, thresholds=(0.0, threshold))
+            memo[speed] = run_refined(simulator, crane, slew) if simulate is None else simulate(slew)
             counter.step()
         return memo[speed]
+
+    def screened_run(speed: float) -> SlewResult:
+        assert screen is not None
+        if speed not in screened:
+            screened[speed] = screen(case.with_(speed_deg_s=speed, thresholds=(0.0, threshold)))
+            counter.step()
+        return screened[speed]
+
+    def scan(criterion: Callable[[SlewResult], bool], fails_at: float,
+             side_n: float | None) -> tuple[float, Any, bool, Any]:
+        nonlocal misses
+
+        def plain(slews: Callable[[float], SlewResult]) -> tuple[float, Any, bool, Any]:
+            return scan_max_safe_speed(slews, criterion, drive_max, settings)
+
+        if screen is None:
+            return plain(run)
+        found = screened_scan(walk_speeds(drive_max, settings), screened_run, run, run, criterion,
+                              plain, settings, side_n, threshold=fails_at)
+        if found is None:
+            misses += 1
+            found = plain(run)
+        return found
 
     def lifted(r: SlewResult) -> bool:
         return r.tipped or r.lift_off_time_s is not None
@@ -193,9 +229,10 @@ def speed_limits(crane: Crane, case: SlewCase, simulator: Any, reserve: float, s
     def advised(r: SlewResult) -> bool:
         return advisable(r, reserve, side_limit)
 
-    safe_v, _, limited, failure = scan_max_safe_speed(run, advised, drive_max, settings)
-    lift_v, _, no_lift, _ = scan_max_safe_speed(run, lambda r: not lifted(r), drive_max, settings)
-    tip_v, _, no_tip, _ = scan_max_safe_speed(run, lambda r: not r.tipped, drive_max, settings)
+    side_n = side_limit.newtons if math.isfinite(side_limit.newtons) else None
+    safe_v, _, limited, failure = scan(advised, threshold, side_n)
+    lift_v, _, no_lift, _ = scan(lambda r: not lifted(r), 0.0, None)
+    tip_v, _, no_tip, _ = scan(lambda r: not r.tipped, 0.0, None)
     lift_off = None if no_lift else min(s for s, r in memo.items() if s > lift_v and lifted(r))
     tip_over = None if no_tip else min(s for s, r in memo.items() if s > tip_v and r.tipped)
     recommended = drive_max if safe_v >= drive_max else safe_v
@@ -214,5 +251,6 @@ def speed_limits(crane: Crane, case: SlewCase, simulator: Any, reserve: float, s
         limited_by=limit_of(failure), lift_off_deg_s=lift_off,
         tip_over_deg_s=tip_over, scan_limit_deg_s=round_speed(settings.scan_limit * drive_max),
         recommended_deg_s=recommended, joystick_percent=joystick_percent(recommended, drive_max),
-        at_recommended=at, simulations=len(memo), side_load_limit=side_limit,
+        at_recommended=at, simulations=len(memo), side_load_limit=side_limit, screen_slews=len(screened),
+        screen_misses=misses,
     )

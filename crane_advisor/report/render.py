@@ -147,6 +147,8 @@ def speed_limits_json(limits: SpeedLimits) -> dict[str, Any]:
         "side_load_limit_default": None if side is None else side.default,
         "peak_pad_reaction_n": None if at is None else at.peak_pad_reaction_n,
         "simulations": limits.simulations,
+        "screen_slews": limits.screen_slews,
+        "screen_misses": limits.screen_misses,
     }
 
 
