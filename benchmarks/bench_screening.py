@@ -5,18 +5,30 @@ envelope (every boom, every chart radius, unshaped and shaped, default settings,
 loop timed there (the yardstick: 2 M steps of a box resting on a plane, the issue's): rows
 identical, the time ratio, the fraction of the slews that were reference runs, the screen misses.
 
-    python benchmarks/bench_screening.py [--spec lab-crane.yaml ...] [--boom-length L] [--jobs 2]
+The lift (issue 24, item 8) on the lab crane, the documented lift (0.9144 m, 0.7 m, 0.45 kg):
+PyBullet screened, cold, against the same check with the reduced-order engine plus the PyBullet
+slews it verified (their time at the reference-only lift's time per slew); and the command run
+twice with one fresh cache, the second run's wall time.
+
+    python benchmarks/bench_screening.py [--spec lab-crane.yaml ...] [--boom-length L] [--jobs 2] [--no-lift]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
-from crane_advisor import load_spec
+from crane_advisor import Crane, load_spec
+from crane_advisor.engines import Engine
 from crane_advisor.envelope import EnvelopeSettings, compute_envelope
+from crane_advisor.lift.check import check_lift
+from crane_advisor.lift.request import LiftRequest
 
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = ("lab-crane.yaml", "at-60t.yaml", "ltm-1050-3.1.yaml")
@@ -41,6 +53,43 @@ def bare_loop_seconds(steps: int = 2_000_000) -> float:
         pb.disconnect(client)
 
 
+def lift_timing(yardstick: float) -> None:
+    """The lab lift screened, reduced-order and PyBullet alone (no cache), and the command twice."""
+    crane = Crane.from_spec(load_spec(ROOT / "crane_specs" / "lab-crane.yaml"))
+    times, lifts = {}, {}
+    for name, engine, screen in (("pendulum", Engine.PENDULUM, True), ("screened", Engine.PYBULLET, True),
+                                 ("alone", Engine.PYBULLET, False)):
+        start = time.perf_counter()
+        lifts[name] = check_lift(crane, LiftRequest(0.9144, 0.7, 0.45, engine=engine),
+                                 settings=EnvelopeSettings(screen=screen))
+        times[name] = time.perf_counter() - start
+
+    def slews(name: str) -> int:
+        return sum(s.simulations for s in (lifts[name].unshaped, lifts[name].shaped))
+
+    verified = slews("screened")
+    per_slew = times["alone"] / slews("alone")
+    budget = times["pendulum"] + verified * per_slew
+    misses = sum(s.screen_misses for s in (lifts["screened"].unshaped, lifts["screened"].shaped))
+    print("lab lift 0.9144 m / 0.7 m / 0.45 kg, no cache:")
+    print(f"  reduced-order {times['pendulum']:.1f} s ({slews('pendulum')} slews); PyBullet alone"
+          f" {times['alone']:.1f} s ({slews('alone')} slews, {per_slew:.2f} s each)")
+    print(f"  PyBullet screened {times['screened']:.1f} s = {times['screened'] / yardstick:.2f} yardsticks:"
+          f" {verified} PyBullet slews, {misses} screen misses; against reduced-order + those slews"
+          f" ({budget:.1f} s): {times['screened'] / budget:.2f} x")
+    command = [sys.executable, "-m", "crane_advisor", "lift", "crane_specs/lab-crane.yaml", "--boom-length", "0.9144",
+               "--radius", "0.7", "--load", "0.45"]
+    with tempfile.TemporaryDirectory() as folder:
+        env = dict(os.environ, XDG_CACHE_HOME=folder)
+        walls = []
+        for _ in range(2):
+            start = time.perf_counter()
+            subprocess.run(command, cwd=ROOT, env=env, capture_output=True, check=False)
+            walls.append(time.perf_counter() - start)
+    print(f"  crane-advisor lift (PyBullet), one fresh cache: first run {walls[0]:.1f} s, rerun {walls[1]:.2f} s",
+          flush=True)
+
+
 def rows_json(envelope: object) -> list[str]:
     """Each row as JSON, for an exact comparison."""
     return [json.dumps(r.model_dump(mode="json"), sort_keys=True) for r in envelope.rows]  # type: ignore[attr-defined]
@@ -52,6 +101,7 @@ def main() -> None:
     parser.add_argument("--boom-length", type=float, action="append", help="only these booms, m (default: all)")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--scan-step", type=float, default=0.05)
+    parser.add_argument("--no-lift", action="store_true", help="leave out the lift's timing")
     args = parser.parse_args()
     yardstick = bare_loop_seconds()
     print(f"yardstick (bare PyBullet loop): {yardstick:.2f} s", flush=True)
@@ -75,6 +125,8 @@ def main() -> None:
               f" reference slews")
         print(f"  time ratio {fast_s / ref_s:.2f}; reference slews {100 * share:.1f} % of the reference-only run's;"
               f" rows identical: {rows_json(fast) == rows_json(ref)}", flush=True)
+    if not args.no_lift:
+        lift_timing(yardstick)
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ BENCHMARKS = [
     ("bench_envelope.py", ["--engine", "pendulum"]),
     ("bench_dask.py", []),  # skipped without the optional extra crane-advisor[dask]
     ("bench_full_envelope.py", ["--compare"]),  # about 10 min: the AT-60's whole envelope, twice
+    ("bench_screening.py", []),  # 30+ min: three whole envelopes screened and reference-only, and the lab lift
 ]
 
 
