@@ -147,3 +147,22 @@ def test_the_lab_crane_screened_has_the_reference_only_rows():
     data = screened.to_dict()
     assert (data["reference_slews"], data["screen_slews"], data["screen_misses"]) == (
         screened.reference_slews, screened.screen_slews, 0)
+
+
+def test_the_command_screens_by_default_and_no_screen_gives_the_same_rows(cli):
+    """``envelope --engine pybullet`` screens (its JSON and stderr say how the slews were split);
+    ``--no-screen`` runs PyBullet alone: the same rows and CSV, every slew a PyBullet one."""
+    args = ["envelope", LAB, "--boom-length", "0.9144", "--scan-step", "0.25", "--resolution", "0.1",
+            "--scan-limit", "1.5", "--speed-fractions", "1", "--no-cache"]
+    runs = {}
+    for name, extra in (("screened", []), ("alone", ["--no-screen"])):
+        code, out, err = cli(*args, "--json", *extra)
+        assert code == 0, err
+        runs[name] = (json.loads(out), " ".join(err.split()))
+    (screened, said), (alone, quiet) = runs["screened"], runs["alone"]
+    assert screened["rows"] == alone["rows"]
+    assert screened["screen_slews"] > 0 and alone["screen_slews"] == 0 and alone["screen_misses"] == 0
+    assert 0 < screened["reference_slews"] < alone["reference_slews"]
+    assert screened["settings"]["screen"] is True and alone["settings"]["screen"] is False
+    assert (f"screened: {screened['screen_slews']} reduced-order slews, {screened['reference_slews']} pybullet slews"
+            in said) and "screened:" not in quiet
