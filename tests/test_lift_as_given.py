@@ -122,14 +122,15 @@ def test_the_plan_says_the_wind_in_mph_in_imperial(refused_lift):
 def test_an_imperial_lift_says_its_wind_areas_and_lengths_in_imperial(cli):
     """Every wind speed in an imperial lift's reasons and notes is in mph (m/s beside it),
     every area in ft^2 and every length in ft: 10.2 m/s is 22.8 mph, the 9.0 m/s limit 20 mph
-    rounded down (20.13), 1.46 m^2 of mat 15.8 ft^2 (x 10.7639), the 24 m boom 78.74 ft."""
+    rounded down (20.13), 1.48 m^2 of mat 15.9 ft^2 (x 10.7639; the mat's own weight counted), the
+    24 m boom 78.74 ft."""
     args = ("lift", FULL, "--boom-length", "24", "--radius", "18", "--load", "6t", "--uncalibrated", "--wind",
             "10.2", "--soil", "200 kPa", "--hoist-to", "10", "--engine", "pendulum")
     code, out, err = cli(*args, "--units", "imperial")
     assert code == 3, err
     text = " ".join(out.split())
     assert "the 3-s gust at the boom tip, 22.8 mph (10.2 m/s), is above the 20 mph (9.0 m/s) permitted" in text
-    assert "mats of at least 15.8 ft^2 are needed" in text
+    assert "mats of at least 15.9 ft^2 are needed" in text
     assert "the boom extended to 78.74 ft lies between the listed 75.46 ft and 95.14 ft" in text
     assert "the hoist to 32.81 ft is not simulated" in text
     lines = [line for line in out.splitlines() if line.startswith(("note:", "  - "))]
@@ -138,7 +139,7 @@ def test_an_imperial_lift_says_its_wind_areas_and_lengths_in_imperial(cli):
     assert not [line for line in lines if re.search(r"\d m(?=[ ,:;)]|$)|\d m\^2(?!/t)", line)]
     code, out, _ = cli(*args, "--units", "si")
     assert "the 3-s gust at the boom tip, 10.2 m/s, is above the 9.0 m/s permitted" in " ".join(out.split())
-    assert "mats of at least 1.46 m^2 are needed" in out
+    assert "mats of at least 1.48 m^2 are needed" in out
 
 
 def test_a_mean_wind_given_is_not_still_air(cli):

@@ -356,9 +356,10 @@ class ResultCache:
         -------
         SimRecord or None
         """
-        row = self.get_text(key)
-        if row is None:
+        stored = self.get_text(key)
+        if stored is None:
             return None
+        (row,) = stored
         try:
             if not isinstance(row, bytes | str):
                 raise TypeError(type(row).__name__)
@@ -368,8 +369,9 @@ class ResultCache:
             return None
 
     def get_text(self, key: str) -> Any:
-        """The stored value of ``key`` as it is in the database (None if absent or the cache cannot
-        be read); the caller validates it (:meth:`get` as a :class:`SimRecord`).
+        """The stored value of ``key`` as it is in the database, in a 1-tuple (None if absent or the
+        cache cannot be read; a stored NULL is ``(None,)``, a bad row); the caller validates it
+        (:meth:`get` as a :class:`SimRecord`).
 
         Parameters
         ----------
@@ -378,8 +380,8 @@ class ResultCache:
 
         Returns
         -------
-        object or None
-            Normally bytes.
+        tuple of one object, or None
+            Normally ``(bytes,)``.
         """
         db = self._connect()
         if db is None:
@@ -389,7 +391,7 @@ class ResultCache:
         except sqlite3.Error as error:
             self._give_up(f"the result cache {self.path} cannot be read ({_reason(error)}); {_NOT_KEPT}")
             return None
-        return None if row is None else row[0]
+        return None if row is None else (row[0],)
 
     def bad_row(self) -> None:
         """Report, once, that a stored value was not a valid result (it is simulated again)."""

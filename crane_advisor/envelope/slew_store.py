@@ -129,7 +129,7 @@ class SlewStore:
         key = slew_key(self.crane, engine, case)
         stored = self.cache.get_text(key)
         if stored is not None:
-            result = result_from_json(stored)
+            result = result_from_json(stored[0])
             if result is not None:
                 self.counts["cached"] += 1
                 return result
