@@ -129,7 +129,7 @@ def boom_angle_deg(crane: Crane, boom_length_m: float, radius_m: float) -> float
     >>> from crane_advisor.crane_spec import load_spec
     >>> crane = Crane.from_spec(load_spec("crane_specs/ltm-1050-3.1.yaml"))  # foot pin 1.2 m behind the axis
     >>> round(boom_angle_deg(crane, 27.3, 14.0), 2)
-    56.16
+    56.17
     """
     foot_r = crane.spec.boom.foot[0]
     return math.degrees(math.acos(min(1.0, max(-1.0, (radius_m - foot_r) / boom_length_m))))

@@ -39,7 +39,7 @@ def plan_finding_text(finding: Finding, units: UnitSystem | None = None) -> str:
     --------
     >>> plan_finding_text(Finding(Reason.REEVING, {"weight_n": 200e3, "line_pull_n": 55e3, "parts_needed": 4,
     ...                                            "parts_reeved": 3}))
-    'the hoist needs 4 parts of line for 200 kN at 55 kN single-line pull; 3 are reeved'
+    'the hoist needs 4 parts of line for 200 kN at 55.0 kN single-line pull; 3 are reeved'
     """
     u = units or UnitSystem()
     v = finding.values

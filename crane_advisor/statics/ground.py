@@ -201,7 +201,7 @@ def needed_mat_area(reaction_n: float, soil: Soil, gravity: float) -> float:
     Examples
     --------
     >>> round(needed_mat_area(300_000.0, Soil(150e3), 9.81), 4)  # 2 m^2 without the mat's 160 kg/m^2
-    2.0212
+    2.0211
     """
     net = soil.allowable_pa - MAT_AREAL_MASS * gravity
     return reaction_n / net if net > 0 else math.inf
