@@ -136,8 +136,8 @@ def test_the_lab_crane_screened_has_the_reference_only_rows():
     it), default settings, PyBullet verifying the reduced-order engine: the rows are those of
     PyBullet alone, float for float, with fewer PyBullet slews; none missed."""
     spec = small_spec()
-    screened = compute_envelope(spec, EnvelopeSettings(boom_lengths_m=(0.9144,)), jobs=1)
-    alone = compute_envelope(spec, EnvelopeSettings(boom_lengths_m=(0.9144,), screen=False), jobs=1)
+    screened = compute_envelope(spec, EnvelopeSettings(boom_lengths_m=(0.9144,)), jobs=2)
+    alone = compute_envelope(spec, EnvelopeSettings(boom_lengths_m=(0.9144,), screen=False), jobs=2)
     rows = [json.dumps(r.model_dump(mode="json")) for r in screened.rows]
     assert rows == [json.dumps(r.model_dump(mode="json")) for r in alone.rows]
     assert sum(r.simulated for r in screened.rows) == 3
