@@ -31,7 +31,6 @@ from crane_advisor.cli.options import (
 from crane_advisor.core.formatting import Units
 from crane_advisor.dynamics.outcome import DEFAULT_RESERVE
 from crane_advisor.engines import Engine
-from crane_advisor.statics.wind import DRAG_COEFFICIENT
 
 if TYPE_CHECKING:
     from crane_advisor.cli.lift_file import FileLift
@@ -193,6 +192,7 @@ def _spec_request(given: dict[str, str | None], **settings: Any) -> "LiftRequest
     from crane_advisor.core.errors import InputError
     from crane_advisor.lift.request import LiftRequest
     from crane_advisor.statics.ground import parse_mat, parse_soil
+    from crane_advisor.statics.wind import DRAG_COEFFICIENT
 
     missing = [o for o in ("--boom-length", "--radius", "--load") if given[o] is None]
     if missing:
