@@ -146,26 +146,30 @@ def lift(
     checks = lift_checks(result) if from_file is None else from_file.checks
     result = with_plan(result, checks)
     u = UnitSystem(units)
-    if output is not None or card is not None:
-        from crane_advisor.report.lift_card import render_card
-        from crane_advisor.report.lift_pages import render_plan
-
-        if output is not None:
-            with output_errors(output, "-o"):
-                write_atomic(output, render_plan(result, u, when, plan=None if from_file is None else from_file.plan,
-                                                 checks=checks, lift_file=None if from_file is None else from_file.data))
-            written(output)
-        if card is not None:
-            with output_errors(card, "--card"):
-                write_atomic(card, render_card(result, u, when))
-            written(card)
-    if drawings is not None:
-        from crane_advisor.report.drawings import write_drawings
+    file_plan, file_data = (None, None) if from_file is None else (from_file.plan, from_file.data)
+    scene = None
+    if output is not None or drawings is not None:
         from crane_advisor.report.lift_scene import scene_of_lift
 
+        scene = scene_of_lift(result, file_plan)  # the plan's drawings and --drawings' files alike
+    if output is not None:
+        from crane_advisor.report.lift_pages import render_plan
+
+        with output_errors(output, "-o"):
+            write_atomic(output, render_plan(result, u, when, scene, plan=file_plan, checks=checks,
+                                             lift_file=file_data))
+        written(output)
+    if card is not None:
+        from crane_advisor.report.lift_card import render_card
+
+        with output_errors(card, "--card"):
+            write_atomic(card, render_card(result, u, when))
+        written(card)
+    if drawings is not None and scene is not None:
+        from crane_advisor.report.drawings import write_drawings
+
         with output_errors(drawings, "--drawings"):
-            for path in write_drawings(drawings, scene_of_lift(result, None if from_file is None else from_file.plan),
-                                       u):
+            for path in write_drawings(drawings, scene, u):
                 written(drawings / path.name)  # as given, not resolved
     if as_json:
         from crane_advisor.report.plan_render import plan_json
