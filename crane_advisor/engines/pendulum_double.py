@@ -11,7 +11,7 @@ import math
 import numba
 import numpy as np
 
-from crane_advisor.engines.pendulum_single import ground_and_rock, record_row, rocking
+from crane_advisor.engines.pendulum_single import ground_and_rock, moved, record_row, rocking
 from crane_advisor.engines.pendulum_springs import spring_rocking
 
 
@@ -75,7 +75,7 @@ def integrate_double(rates: np.ndarray, angle_ref: np.ndarray, gain: float, cap:
                                                  rock, rock_torque)
         ca, sa = math.cos(alpha), math.sin(alpha)
         qx, qy = radius * ca, radius * sa
-        tip = _moved(rock, dt)
+        tip = moved(rock, dt)
         # the rope's tension: on springs with the tip's acceleration from the carrier's motion; rocking on
         # rigid ground without it (ground_and_rock counts that share in the rocking's inertia)
         qddx = -radius * omega * omega * ca - radius * acc * sa + (tip[4] if elastic else 0.0)
@@ -116,8 +116,8 @@ def _tensions(y: np.ndarray, alpha: float, omega: float, qddx: float, qddy: floa
     the 2 x 2 system of the two constraints' accelerations, r_1.r_1'' + |r_1'|^2 = 0 and
     r_2.r_2'' + |r_2'|^2 = 0 (r_1 tip -> hook, r_2 hook -> payload), under ``gravity`` (m/s^2,
     carrier frame; it acts on both and drops out of the rigging's), the tip moved by the
-    carrier's rocking by ``tip`` (offset m and velocity m/s, x and y: :func:`_moved`; its
-    acceleration is in ``(qddx, qddy)``)."""
+    carrier's rocking by ``tip`` (offset m and velocity m/s, x and y:
+    :func:`~crane_advisor.engines.pendulum_single.moved`; its acceleration is in ``(qddx, qddy)``)."""
     gx, gy, gz = gravity
     ca, sa = math.cos(alpha), math.sin(alpha)
     r1x, r1y, r1z = y[0] - radius * ca - tip[0], y[1] - radius * sa - tip[1], y[2] - height
@@ -145,7 +145,7 @@ def _double_rates(y: np.ndarray, tau: float, alpha: float, omega: float, acc: fl
     a = alpha + omega * tau + 0.5 * acc * tau * tau
     w = omega + acc * tau
     ca, sa = math.cos(a), math.sin(a)
-    tip = _moved(rock, tau)
+    tip = moved(rock, tau)
     qddx = -radius * w * w * ca - radius * acc * sa + tip[4]
     qddy = -radius * w * w * sa + radius * acc * ca + tip[5]
     mu1, mu2 = _tensions(y, a, w, qddx, qddy, radius, height, rope, rigging, hook, payload, gravity, wind, tip)
@@ -208,7 +208,7 @@ def _advance_double(y: np.ndarray, alpha: float, omega: float, rate: float, dt: 
     omega = omega + acc * dt
     # project back: the hook onto its rope about the tip, then the payload onto its rigging
     ca, sa = math.cos(alpha), math.sin(alpha)
-    tip = _moved(rock, dt)
+    tip = moved(rock, dt)
     hook_x, hook_v = _project(y[0:3], y[3:6], np.array([radius * ca + tip[0], radius * sa + tip[1], height]),
                               np.array([-radius * omega * sa + tip[2], radius * omega * ca + tip[3], 0.0]), rope)
     y[6:9], y[9:12] = _project(y[6:9], y[9:12], hook_x, hook_v, rigging)
@@ -228,11 +228,3 @@ def _project(p: np.ndarray, v: np.ndarray, anchor: np.ndarray, anchor_v: np.ndar
     w = w - (w[0] * r[0] + w[1] * r[1] + w[2] * r[2]) / (length * length) * r
     return anchor + r, anchor_v + w
 
-
-@numba.njit(cache=True, inline="always")
-def _moved(rock: tuple, tau: float) -> tuple:
-    """The tip's rocking offset ``rock`` (at a step's start: offset m, velocity m/s,
-    acceleration m/s^2, x and y) ``tau`` s later, at the step's constant acceleration."""
-    ox, oy, ovx, ovy, oax, oay = rock
-    return (ox + tau * (ovx + 0.5 * tau * oax), oy + tau * (ovy + 0.5 * tau * oay), ovx + tau * oax, ovy + tau * oay,
-            oax, oay)

@@ -121,6 +121,15 @@ def rocking(edges: np.ndarray, edge: int, height: float, phi: float, phi_dot: fl
 
 
 @numba.njit(cache=True, inline="always")
+def moved(rock: tuple, tau: float) -> tuple:
+    """The tip's rocking offset ``rock`` (at a step's start: offset m, velocity m/s,
+    acceleration m/s^2, x and y) ``tau`` s later, at the step's constant acceleration."""
+    ox, oy, ovx, ovy, oax, oay = rock
+    return (ox + tau * (ovx + 0.5 * tau * oax), oy + tau * (ovy + 0.5 * tau * oay), ovx + tau * oax, ovy + tau * oay,
+            oax, oay)
+
+
+@numba.njit(cache=True, inline="always")
 def record_row(out: np.ndarray, n: int, time: float, alpha: float, omega: float, rx: float, ry: float, rz: float,
             phi: float, margin: float, stability: float, tau: float, weight: float, copx: float, copy: float) -> None:
     """Row ``n`` of an integrator's record: time (s), slew angle (rad) and rate (rad/s), the
@@ -325,9 +334,7 @@ def _advance(alpha: float, ca: float, sa: float, omega: float, px: float, py: fl
     omega_end = omega + acc * dt
     c_end, s_end = math.cos(alpha_end), math.sin(alpha_end)
     l_end = rope + hoist * (t + dt)
-    rock_mid = (ox + h * (ovx + 0.5 * h * oax), oy + h * (ovy + 0.5 * h * oay), ovx + h * oax, ovy + h * oay, oax, oay)
-    rock_end = (ox + dt * (ovx + 0.5 * dt * oax), oy + dt * (ovy + 0.5 * dt * oay), ovx + dt * oax, ovy + dt * oay,
-                oax, oay)
+    rock_mid, rock_end = moved(rock, h), moved(rock, dt)
     a1 = _load_accel(px, py, pz, vx, vy, vz, ca, sa, omega, acc, radius, height, length, gx, gy, gz, wind, hoist,
                      rock)
     x2, y2, z2 = px + h * vx, py + h * vy, pz + h * vz
