@@ -355,8 +355,8 @@ MUTANTS = [
       "        if side_limit is not None and record.decided_at_s is not None and record.peak_side_load_n > side_limit:",
       "        if False:", T_SIDE + "::test_an_early_stop_over_the_limit_is_simulated_to_its_end"),
     M("side load: the default without the load's doubling", "crane_advisor/dynamics/side_load.py",
-      "    return model.eta * (boom + 2.0 * rated_kg * model.pose.tip_r)",
-      "    return model.eta * (boom + rated_kg * model.pose.tip_r)",
+      "    return eta * (boom + 2.0 * rated_kg * pose.tip_r)",
+      "    return eta * (boom + rated_kg * pose.tip_r)",
       T_SIDE + "::test_the_default_is_the_drives_design_case"),
     M("ground: the dynamic pad reaction never governs", "crane_advisor/lift/outcome.py",
       "        return self.dynamic_n is not None and self.dynamic_n > self.static_n", "        return False",
@@ -410,6 +410,16 @@ MUTANTS = [
       "        if False:", "tests/test_lift_file.py::test_the_reeving_takes_the_specs_line_pull"),
     M("an option does not override the file", "crane_advisor/cli/lift_file.py", "            node[path[-1]] = value",
       "            node.setdefault(path[-1], value)", "tests/test_lift_file.py::test_the_options_override_the_file"),
+    # ---------------------------------------------------------------- the model's cells kept
+    M("a kept cell never read", RATE, "    cell = kept.get((boom_length, radius))", "    cell = None",
+      "tests/test_lift_cache.py::test_kept_cells_rate_as_computed_ones_and_a_rerun_rates_no_cell"),
+    M("a stored load of the wrong type read as a cell", "crane_advisor/envelope/cell_cache.py",
+      "    fine = (all(row[f] is None or type(row[f]) in (float, int) for f in _FLOATS)",
+      "    fine = (True", "tests/test_lift_cache.py::test_a_bad_row_of_cells_is_a_miss_reported_once_and_replaced"),
+    M("the cells kept under the crane alone, not the code", "crane_advisor/envelope/cell_cache.py",
+      '    text = json.dumps({"model_cells": crane.digest, "code": code_version()}, sort_keys=True)',
+      '    text = json.dumps({"model_cells": crane.digest}, sort_keys=True)',
+      "tests/test_lift_cache.py::test_the_cells_key_follows_the_code_that_rates_them"),
 ]
 
 IGNORE = shutil.ignore_patterns(".venv", ".git", "__pycache__", "*.egg-info", ".mypy_cache", ".ruff_cache",

@@ -16,8 +16,9 @@ from crane_advisor.envelope.slew_store import result_from_json, result_json
 from crane_advisor.lift.check import check_lift
 from crane_advisor.lift.request import LiftRequest
 from crane_advisor.report.render import lift_json
+from crane_advisor.statics.slope import Slope
 
-from .conftest import LAB
+from .conftest import FULL, LAB, ROOT
 
 #: A coarse scan: few slews, the same logic.
 COARSE = EnvelopeSettings(scan_step=0.25, resolution=0.05, scan_limit=1.5)
@@ -77,3 +78,127 @@ def test_a_screened_pybullet_lift_is_the_pybullet_lift():
         assert fast.screen_slews > 0 and slow.screen_slews == 0
         assert fast.simulations < slow.simulations or fast.screen_misses > 0
         assert fast.at_recommended == slow.at_recommended
+
+
+# -- the model's chart cells (crane_advisor.envelope.cell_cache) ---------------------------------
+
+def _rating_text(crane, booms_radii):
+    from crane_advisor.statics.rating import rate
+
+    return repr([rate(crane, b, r) for b, r in booms_radii])
+
+
+#: Between listed radii and boom lengths of the AT-60, and on listed ones.
+WHERE = ((23.0, 14.0), (20.0, 13.3), (41.0, 24.0), (31.5, 18.7))
+
+
+def test_kept_cells_rate_as_computed_ones_and_a_rerun_rates_no_cell(tmp_path, monkeypatch):
+    """The ratings (every reading, every cell at the radius, float for float) with the cells read
+    back from the cache equal those computed without a cache; the rerun computes no cell."""
+    from crane_advisor.envelope import cell_cache
+    from crane_advisor.statics import rating
+
+    fresh = Crane.from_spec(load_spec(FULL))
+    computed = _rating_text(fresh, WHERE)
+    store = cell_cache.CellCache(tmp_path)
+    with rating.cells_kept_in(store):
+        first = _rating_text(Crane.from_spec(load_spec(FULL)), WHERE)
+    store.close()
+    (kept,) = [len(c) for c, _ in store._kept.values()]  # the grid's and those at the unlisted radii
+    assert first == computed and kept > len(fresh.boom_lengths) * len(fresh.chart_radii)
+
+    def no_cell(*args, **kwargs):
+        raise AssertionError("a kept cell was rated again")
+
+    monkeypatch.setattr(rating, "chart_cell", no_cell)
+    store = cell_cache.CellCache(tmp_path)
+    with rating.cells_kept_in(store):
+        again = _rating_text(Crane.from_spec(load_spec(FULL)), WHERE)  # a new crane: the grid's memo is empty
+    store.close()
+    assert again == computed
+    with pytest.raises(AssertionError, match="rated again"):  # another slope: another crane, its own cells
+        _rating_text(Crane.from_spec(load_spec(FULL)).with_slope(Slope(2.0, None)), WHERE[:1])
+
+
+@pytest.mark.parametrize("stored", [
+    b"not json", b'{"cells": 1}', b"[1, 2]", b"null",
+    "wrong type",  # a load as text
+    "unknown reason",
+    "missing field",
+])
+def test_a_bad_row_of_cells_is_a_miss_reported_once_and_replaced(tmp_path, stored):
+    import sqlite3
+
+    from crane_advisor.envelope import cell_cache
+    from crane_advisor.statics import rating
+
+    crane = Crane.from_spec(load_spec(LAB))
+    store = cell_cache.CellCache(tmp_path)
+    with rating.cells_kept_in(store):
+        expected = _rating_text(crane, ((0.9144, 0.65),))
+    store.close()
+    key = cell_cache.cells_key(rating.rated_crane(crane))
+    db = sqlite3.connect(tmp_path / "simulations.sqlite")
+    (text,) = db.execute("SELECT result FROM sims WHERE key = ?", (key,)).fetchone()
+    rows = json.loads(text)
+    if stored == "wrong type":
+        rows[0]["rated_load_kg"] = "0.5"
+    elif stored == "unknown reason":
+        rows[0]["reason"] = "no such reason"
+    elif stored == "missing field":
+        del rows[-1]["note"]
+    bad = json.dumps(rows) if isinstance(stored, str) else stored
+    db.execute("UPDATE sims SET result = ? WHERE key = ?", (bad, key))
+    db.commit()
+    warned = []
+    store = cell_cache.CellCache(tmp_path, warn=warned.append)
+    with rating.cells_kept_in(store):
+        again = _rating_text(Crane.from_spec(load_spec(LAB)), ((0.9144, 0.65),))
+    store.close()
+    assert again == expected
+    assert len(warned) == 1 and "not valid results" in warned[0]
+    (replaced,) = db.execute("SELECT result FROM sims WHERE key = ?", (key,)).fetchone()
+    assert cell_cache._cells(replaced) is not None  # computed again and written over the bad row
+    db.close()
+
+
+def test_the_cells_key_follows_the_code_that_rates_them(monkeypatch):
+    from crane_advisor.envelope import cell_cache
+
+    crane = Crane.from_spec(load_spec(LAB))
+    before = cell_cache.cells_key(crane)
+    monkeypatch.setattr(cell_cache, "code_version", lambda: "0.1.0+changed")
+    assert cell_cache.cells_key(crane) != before
+
+
+def test_a_lift_file_rerun_with_other_job_text_rates_no_cell_and_simulates_nothing(cli, tmp_path, monkeypatch):
+    """Issue 24 item 8: the job's text changed, the rerun answers from the cache alone (no chart
+    cell rated, no simulator opened) with the same check; the plan's job section is the new one."""
+    import yaml
+
+    from crane_advisor.statics import rating
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    data = yaml.safe_load((ROOT / "examples/lifts/steel-beam.yaml").read_text())
+    data["crane"]["spec"] = str(FULL)
+    lift_file = tmp_path / "beam.yaml"
+    lift_file.write_text(yaml.safe_dump(data, sort_keys=False))
+    code, first, _ = cli("lift", lift_file, "--engine", "pendulum", "--json")
+    assert code == 0
+
+    def not_again(*args, **kwargs):
+        raise AssertionError("the rerun computed what the cache keeps")
+
+    monkeypatch.setattr(rating, "chart_cell", not_again)
+    monkeypatch.setattr("crane_advisor.lift.check.open_simulator", not_again)
+    data["job"]["name"] = "Roof beam B5 onto grid line D"
+    lift_file.write_text(yaml.safe_dump(data, sort_keys=False))
+    code, again, err = cli("lift", lift_file, "--engine", "pendulum", "--json")
+    assert code == 0, err
+    assert json.loads(again) == json.loads(first)  # the job is not in the check's JSON
+    code, out, err = cli("lift", lift_file, "--engine", "pendulum", "-o", tmp_path / "plan.pdf", "--date",
+                         "2027-02-03")
+    assert code == 0, err
+    from pypdf import PdfReader
+
+    assert "Roof beam B5 onto grid line D" in PdfReader(tmp_path / "plan.pdf").pages[0].extract_text()

@@ -31,8 +31,8 @@ from crane_advisor.report import outcome_style
 from crane_advisor.report.advice_pages import limit_text, status_text
 from crane_advisor.report.advisory import RowStatus, advise_row, build_advisory
 from crane_advisor.report.envelope_plots import failure_map_figure
-from crane_advisor.report.lift_pages import limit_outcome
-from crane_advisor.report.lift_pages import limit_text as lift_limit_text
+from crane_advisor.report.lift_text import limit_outcome
+from crane_advisor.report.lift_text import limit_text as lift_limit_text
 from crane_advisor.report.pdf import render_report
 from crane_advisor.statics.chart import load_chart
 from crane_advisor.statics.crane import Crane

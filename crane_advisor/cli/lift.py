@@ -123,64 +123,80 @@ def lift(
              "--date": date, "--slope": slope, "--slope-toward": slope_toward}
     settings = {"reserve": reserve, "engine": engine, "interpolate": interpolate, "hoist_to_m":
                 optional_quantity(hoist_to, "m", "--hoist-to")}
-    when = parse_date(date)  # --date (default today; a lift file's job.date below)
-    data = _lift_file_data(spec_file)
-    if data is None:
-        crane = on_slope(load_crane(spec_file, config), slope, slope_toward)
-        request = _spec_request(given, uncalibrated=uncalibrated, **settings)
-        load_given = load
-        from_file = None
-    else:
-        from crane_advisor.cli.lift_file import file_lift
+    with _cells_kept():  # the model's chart cells from the result cache: a rerun rates no cell again
+        when = parse_date(date)  # --date (default today; a lift file's job.date below)
+        data = _lift_file_data(spec_file)
+        if data is None:
+            crane = on_slope(load_crane(spec_file, config), slope, slope_toward)
+            request = _spec_request(given, uncalibrated=uncalibrated, **settings)
+            load_given = load
+            from_file = None
+        else:
+            from crane_advisor.cli.lift_file import file_lift
 
-        from_file = file_lift(spec_file, data, given)
-        for path, what in ((output, "-o"), (card, "--card")):
-            if path is not None:  # nor the spec the lift file names
-                check_output(path, [spec_file, from_file.spec_path], what)
-        crane = from_file.crane
-        plan = from_file.plan
-        when = when if date is not None or plan.job.date is None else plan.job.date
-        request = _file_request(from_file, uncalibrated=uncalibrated or plan.crane.uncalibrated, **settings)
-        load_given = load if load is not None else str(data.get("load", {}).get("weight"))
-    result = replace(_check(crane, request), load_given=load_given)
-    checks = lift_checks(result) if from_file is None else from_file.checks
-    result = with_plan(result, checks)
-    u = UnitSystem(units)
-    file_plan, file_data = (None, None) if from_file is None else (from_file.plan, from_file.data)
-    scene = None
-    if output is not None or drawings is not None:
-        from crane_advisor.report.lift_scene import scene_of_lift
+            from_file = file_lift(spec_file, data, given)
+            for path, what in ((output, "-o"), (card, "--card")):
+                if path is not None:  # nor the spec the lift file names
+                    check_output(path, [spec_file, from_file.spec_path], what)
+            crane = from_file.crane
+            plan = from_file.plan
+            when = when if date is not None or plan.job.date is None else plan.job.date
+            request = _file_request(from_file, uncalibrated=uncalibrated or plan.crane.uncalibrated, **settings)
+            load_given = load if load is not None else str(data.get("load", {}).get("weight"))
+        result = replace(_check(crane, request), load_given=load_given)
+        checks = lift_checks(result) if from_file is None else from_file.checks
+        result = with_plan(result, checks)
+        u = UnitSystem(units)
+        file_plan, file_data = (None, None) if from_file is None else (from_file.plan, from_file.data)
+        scene = None
+        if output is not None or drawings is not None:
+            from crane_advisor.report.lift_scene import scene_of_lift
 
-        scene = scene_of_lift(result, file_plan)  # the plan's drawings and --drawings' files alike
-    if output is not None:
-        from crane_advisor.report.lift_pages import render_plan
+            scene = scene_of_lift(result, file_plan)  # the plan's drawings and --drawings' files alike
+        if output is not None:
+            from crane_advisor.report.lift_pages import render_plan
 
-        with output_errors(output, "-o"):
-            write_atomic(output, render_plan(result, u, when, scene, plan=file_plan, checks=checks,
-                                             lift_file=file_data))
-        written(output)
-    if card is not None:
-        from crane_advisor.report.lift_card import render_card
+            with output_errors(output, "-o"):
+                write_atomic(output, render_plan(result, u, when, scene, plan=file_plan, checks=checks,
+                                                 lift_file=file_data))
+            written(output)
+        if card is not None:
+            from crane_advisor.report.lift_card import render_card
 
-        with output_errors(card, "--card"):
-            write_atomic(card, render_card(result, u, when))
-        written(card)
-    if drawings is not None and scene is not None:
-        from crane_advisor.report.drawings import write_drawings
+            with output_errors(card, "--card"):
+                write_atomic(card, render_card(result, u, when))
+            written(card)
+        if drawings is not None and scene is not None:
+            from crane_advisor.report.drawings import write_drawings
 
-        with output_errors(drawings, "--drawings"):
-            for path in write_drawings(drawings, scene, u):
-                written(drawings / path.name)  # as given, not resolved
-    if as_json:
-        from crane_advisor.report.plan_render import plan_json
-        from crane_advisor.report.render import lift_json
+            with output_errors(drawings, "--drawings"):
+                for path in write_drawings(drawings, scene, u):
+                    written(drawings / path.name)  # as given, not resolved
+        if as_json:
+            from crane_advisor.report.plan_render import plan_json
+            from crane_advisor.report.render import lift_json
 
-        print_json({**lift_json(result), **plan_json(result, checks)})
-    else:
-        _print_lift(result, u)
-        _print_plan(checks, u)
-    if not result.permitted:
-        raise typer.Exit(NOT_PERMITTED_EXIT)
+            print_json({**lift_json(result), **plan_json(result, checks)})
+        else:
+            _print_lift(result, u)
+            _print_plan(checks, u)
+        if not result.permitted:
+            raise typer.Exit(NOT_PERMITTED_EXIT)
+
+
+@contextmanager
+def _cells_kept() -> Iterator[None]:
+    """Within the block, the model's chart cells are read from and kept in the result cache."""
+    from crane_advisor.core.user_cache import default_cache_dir
+    from crane_advisor.envelope.cell_cache import CellCache
+    from crane_advisor.statics.rating import cells_kept_in
+
+    store = CellCache(default_cache_dir(), warn=warning)
+    try:
+        with cells_kept_in(store):
+            yield
+    finally:
+        store.close()
 
 
 def _lift_file_data(path: Path) -> dict[str, Any] | None:
@@ -362,7 +378,7 @@ def _print_lift(result: "Lift", u: "UnitSystem") -> None:
     from crane_advisor.core.formatting import fmt_length, fmt_mass
     from crane_advisor.lift.speeds import reserve_statement
     from crane_advisor.report import outcome_style
-    from crane_advisor.report.lift_pages import (
+    from crane_advisor.report.lift_text import (
         band_text,
         ground_text,
         limit_outcome,

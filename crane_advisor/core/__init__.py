@@ -14,6 +14,8 @@ display
     The other quantities for people: forces, moments, speeds, angles, times, pressures, areas.
 files
     Output files checked before the work and written atomically; bounded reads.
+user_cache
+    The user's cache folder (``$XDG_CACHE_HOME/crane-advisor``).
 processes
     Worker processes that die with the command that started them.
 numerics

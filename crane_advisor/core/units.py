@@ -17,7 +17,7 @@ may well mean 0.1 rev/s (36 deg/s, not 5.7): a quantity that should carry an ang
 refused, not guessed (:data:`AMBIGUOUS_UNITS`): ``ton`` is 2,000 lb in the US, 2,240 lb in
 the UK and 1,000 kg elsewhere, so ``"5 ton"`` must be written ``"5 t"`` (or ``tonne``),
 ``"5 short_ton"`` or ``"5 long_ton"``. The pint registry is built on first use (it
-costs about 0.15 s), so commands given bare numbers never pay for it.
+costs about 0.4 s, 0.08 s from its cache), so commands given bare numbers never pay for it.
 
 >>> round(to_unit("39 ft", "m"), 6)
 11.8872
@@ -51,6 +51,7 @@ from functools import cache
 from typing import TYPE_CHECKING, Any
 
 from crane_advisor.core.errors import InputError
+from crane_advisor.core.user_cache import default_cache_dir
 
 if TYPE_CHECKING:
     import pint
@@ -192,9 +193,23 @@ def inclination_deg(value: object, what: str | None = None) -> float:
 
 @cache
 def registry() -> "pint.UnitRegistry":
-    """The shared pint unit registry, built on first use."""
+    """The shared pint unit registry, built on first use: from pint's own cache of its parsed
+    definitions in the user's cache folder (``pint/`` in
+    :func:`~crane_advisor.core.user_cache.default_cache_dir`; 0.08 s instead of 0.4 s), or
+    without it where that folder cannot be used.
+
+    Returns
+    -------
+    pint.UnitRegistry
+    """
     import pint
 
+    folder = default_cache_dir()
+    if folder.parts[:1] != ("~",):  # no home directory: no cache
+        try:
+            return pint.UnitRegistry(cache_folder=folder / "pint")
+        except Exception:  # a folder that cannot be written, a file that another process is writing
+            pass
     return pint.UnitRegistry()
 
 

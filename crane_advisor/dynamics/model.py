@@ -26,7 +26,7 @@ from crane_advisor.statics.stability import governing_tipping_load
 
 __all__ = [
     "MIN_ROPE_FRACTION", "SlewModel", "slew_model", "simulated_steps", "record_interval", "SAMPLES_PER_PERIOD",
-    "rope_limits", "CONTACT_TIME_STEPS",
+    "rope_limits", "CONTACT_TIME_STEPS", "drive_acceleration",
 ]
 
 
@@ -316,9 +316,7 @@ def slew_model(crane: Crane, case: SlewCase, fall_line: float | None = None) -> 
     j_rigid = crane.slewing_inertia(pose)
     j_eq = j_rigid + load * case.radius_m**2
     max_torque = drive_torque(crane)
-    eta = max_torque / j_eq
-    if crane.drive.max_acceleration_deg_s2 is not None:
-        eta = min(eta, math.radians(crane.drive.max_acceleration_deg_s2))
+    eta = drive_acceleration(crane, j_eq)
     rise = math.radians(crane.drive.max_speed_deg_s) / eta
     hoist = case.hoist_rate_m_s
     if not math.isfinite(hoist):
@@ -358,6 +356,34 @@ def slew_model(crane: Crane, case: SlewCase, fall_line: float | None = None) -> 
         fall_line_deg=(None if crane.slope.level else fall_line if fall_line is not None
                        else fall_line_deg(crane, pose, load, case.start_deg, case.end_deg)),
     )
+
+
+def drive_acceleration(crane: Crane, equivalent_inertia: float) -> float:
+    """The drive's nominal acceleration ``eta``, rad/s^2: ``tau_max / J_eq`` (seed eq. 6), or
+    the slew controls' ramp (``slew.acceleration``) where that is lower.
+
+    Parameters
+    ----------
+    crane : Crane
+        The crane.
+    equivalent_inertia : float
+        ``J_eq``: the slewing body and the load at its radius, kg m^2.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> from crane_advisor.crane_spec.loading import load_spec
+    >>> crane = Crane.from_spec(load_spec("crane_specs/lab-crane.yaml"))
+    >>> round(drive_acceleration(crane, 4.0), 3)  # the lab drive's 2 N m on 4 kg m^2
+    0.5
+    """
+    eta = drive_torque(crane) / equivalent_inertia
+    if crane.drive.max_acceleration_deg_s2 is not None:
+        eta = min(eta, math.radians(crane.drive.max_acceleration_deg_s2))
+    return eta
 
 
 def simulated_steps(command: SlewCommand, model: SlewModel) -> int:

@@ -43,8 +43,7 @@ import math
 from dataclasses import dataclass
 from enum import StrEnum
 
-from crane_advisor.dynamics.case import SlewCase
-from crane_advisor.dynamics.model import slew_model
+from crane_advisor.dynamics.model import drive_acceleration
 from crane_advisor.dynamics.steps import boom_side_factor
 from crane_advisor.statics.crane import Crane
 
@@ -125,9 +124,10 @@ def design_side_load(crane: Crane, boom_length: float, radius: float, rated_kg: 
     >>> round(design_side_load(crane, 0.9144, 0.7, 0.488), 3)
     3.783
     """
-    model = slew_model(crane, SlewCase(boom_length, radius, rated_kg, crane.drive.max_speed_deg_s))
-    boom = model.pose.mass * boom_side_factor(model.pose, crane.spec.boom.foot[0])
-    return model.eta * (boom + 2.0 * rated_kg * model.pose.tip_r)
+    pose = crane.pose(boom_length, radius)
+    eta = drive_acceleration(crane, crane.slewing_inertia(pose) + rated_kg * radius**2)
+    boom = pose.mass * boom_side_factor(pose, crane.spec.boom.foot[0])
+    return eta * (boom + 2.0 * rated_kg * pose.tip_r)
 
 
 def side_load_limit(crane: Crane, booms: tuple[float, ...], length: float, radius: float,

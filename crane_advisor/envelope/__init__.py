@@ -13,7 +13,8 @@ a fraction of the tipping load) a sweep finds
 
 Every simulation is cached on disk (:mod:`.cache`) the moment it finishes, so a rerun
 is instant and an interrupted sweep resumes without losing finished work
-(:mod:`.runner`); the scans may run on a dask.distributed cluster instead of local worker
+(:mod:`.runner`); a lift's whole slews (:mod:`.slew_store`) and the model's chart cells
+(:mod:`.cell_cache`) are kept in the same file; the scans may run on a dask.distributed cluster instead of local worker
 processes (:mod:`.cluster`, an optional extra). Settings and rows are pydantic models
 (:mod:`.settings`).
 

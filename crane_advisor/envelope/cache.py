@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import sqlite3
 import time
 import warnings
@@ -25,6 +24,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from crane_advisor import __version__
+from crane_advisor.core.user_cache import default_cache_dir
 from crane_advisor.dynamics.outcome import Outcome
 
 __all__ = [
@@ -156,39 +156,6 @@ def case_key(spec_digest: str, engine: str, version: str, case: dict[str, Any]) 
     """
     text = json.dumps({"spec": spec_digest, "engine": engine, "code": version, "case": case}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
-
-
-def default_cache_dir() -> Path:
-    """``$XDG_CACHE_HOME/crane-advisor``, else ``~/.cache/crane-advisor``.
-
-    A relative ``XDG_CACHE_HOME`` is ignored (as the XDG spec asks), and so is an empty
-    or relative ``HOME`` (the password database is asked instead). With no home
-    directory at all the path starts with a literal ``~``, which :class:`ResultCache`
-    reports as unusable instead of creating a folder named ``~``.
-
-    Returns
-    -------
-    Path
-    """
-    base = os.environ.get("XDG_CACHE_HOME", "")
-    if os.path.isabs(base):
-        return Path(base) / "crane-advisor"
-    home = _home()
-    return Path(home or "~") / ".cache" / "crane-advisor"
-
-
-def _home() -> str | None:
-    """The user's home directory: an absolute ``HOME``, else the password database."""
-    home = os.environ.get("HOME", "")
-    if os.path.isabs(home):
-        return home
-    try:
-        import pwd
-
-        home = pwd.getpwuid(os.getuid()).pw_dir
-    except (ImportError, KeyError, AttributeError):  # no password database (Windows) or no entry
-        home = os.path.expanduser("~") if "HOME" not in os.environ else ""
-    return home if os.path.isabs(home) else None
 
 
 class CacheWarning(UserWarning):

@@ -18,8 +18,9 @@ plots, envelope_plots
     envelope's failure map (coloured per outcome) and limits.
 pdf, layout, front_pages, advice_pages, reference_pages
     The advisory PDF (reportlab): :func:`~crane_advisor.report.pdf.render_report`.
-lift_pages, lift_card
-    The lift plan, and the operator's cab card.
+lift_text, lift_pages, lift_card
+    The texts of a lift's speeds, band and ground (plain text, shared), the lift plan, and
+    the operator's cab card.
 pad_forces
     The outrigger pads' forces over a full turn in t and kN (lb and kip): their table rows
     and figure.

@@ -20,16 +20,8 @@ from crane_advisor.dynamics.side_load import AdviceLimit
 from crane_advisor.lift.outcome import Lift
 from crane_advisor.lift.speeds import reserve_statement
 from crane_advisor.report import outcome_style
-from crane_advisor.report.lift_pages import (
-    BOLD,
-    FONT,
-    RED,
-    band_text,
-    limit_outcome,
-    limit_text,
-    resets_text,
-    speed_text,
-)
+from crane_advisor.report.lift_pages import BOLD, FONT, RED
+from crane_advisor.report.lift_text import band_text, limit_outcome, limit_text, resets_text, speed_text
 from crane_advisor.report.render import finding_text, gross_terms, load_text
 
 __all__ = ["render_card", "card_lines"]

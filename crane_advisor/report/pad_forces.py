@@ -10,14 +10,14 @@ import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from crane_advisor.core.display import fmt_angle, fmt_pressure
 from crane_advisor.core.formatting import Units, fmt_number
 from crane_advisor.core.units import LB, LBF
-from crane_advisor.report.plots import new_figure
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
     from crane_advisor.core.formatting import UnitSystem
     from crane_advisor.statics.pads_around import PadsAround
 
@@ -111,7 +111,7 @@ def pad_rows(around: "PadsAround", units: "UnitSystem") -> list[list[str]]:
 
 
 def pad_forces_figure(around: "PadsAround", units: "UnitSystem", sector_deg: tuple[float, float] | None = None,
-                      width: float = 8.0, height: float = 4.2) -> Figure:
+                      width: float = 8.0, height: float = 4.2) -> "Figure":
     """Each pad's force against the slew angle over a full turn, in t (lb) on the left axis
     and kN (kip) on the right, its largest marked; the lift's slew sector shaded, and the
     force at which the mat's pressure reaches the ground's allowable dashed.
@@ -131,6 +131,8 @@ def pad_forces_figure(around: "PadsAround", units: "UnitSystem", sector_deg: tup
     -------
     matplotlib.figure.Figure
     """
+    from crane_advisor.report.plots import new_figure  # matplotlib: not for the table's rows
+
     weight, w_factor, force, f_factor = force_axes(units, around.gravity)
     fig = new_figure(width, height)
     ax = fig.add_subplot()

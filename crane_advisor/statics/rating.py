@@ -28,7 +28,10 @@ is not part of the rating: it belongs to the lift's rope and hook height.
 from __future__ import annotations
 
 import weakref
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
+from typing import Protocol
 
 from crane_advisor.crane_spec.published import PublishedChart
 from crane_advisor.statics.ceiling import published_ceiling, rated_crane
@@ -37,13 +40,69 @@ from crane_advisor.statics.chart_reading import ChartReading, bracket, read_char
 from crane_advisor.statics.crane import Crane
 from crane_advisor.statics.slope import LEVEL, Slope
 
-__all__ = ["MODEL_CHART", "PUBLISHED_CHART", "MODEL_HERE", "Rating", "rate", "model_grid"]
+__all__ = ["MODEL_CHART", "PUBLISHED_CHART", "MODEL_HERE", "Rating", "rate", "model_grid", "CellStore",
+           "cells_kept_in"]
 
 #: What the three sources of a rating are called.
 MODEL_CHART, PUBLISHED_CHART, MODEL_HERE = "model chart", "published chart", "model at this radius"
 
 #: :func:`model_grid` of the cranes in use, dropped with them.
 _GRIDS: "weakref.WeakKeyDictionary[Crane, PublishedChart]" = weakref.WeakKeyDictionary()
+
+class CellStore(Protocol):
+    """Where the model's cells of a rating (:func:`chart_cell` with ``clearance=False``: the
+    grid's and those at a lift's radius) are kept between runs, e.g. in the result cache,
+    which keys them on the crane's digest and the code that computes them."""
+
+    def cells(self, crane: Crane) -> dict[tuple[float, float], ChartCell]:
+        """The kept cells of ``crane`` by (boom length, radius), m; the caller adds the cells it
+        computes to this dict, and the store keeps them.
+
+        Parameters
+        ----------
+        crane : Crane
+            The rated crane.
+
+        Returns
+        -------
+        dict
+        """
+
+
+_STORES: list[CellStore] = []
+
+
+@contextmanager
+def cells_kept_in(store: CellStore) -> Iterator[None]:
+    """Within the block, a rating reads the model's cells it has not computed in this process
+    from ``store``, and adds each one it computes there.
+
+    Parameters
+    ----------
+    store : CellStore
+        The store; a cell it gives must be the one this code computes (its key is the
+        store's business).
+
+    Yields
+    ------
+    None
+    """
+    _STORES.append(store)
+    try:
+        yield
+    finally:
+        _STORES.remove(store)
+
+
+def _model_cell(crane: Crane, boom_length: float, radius: float) -> ChartCell:
+    """:func:`chart_cell` rated whatever the rope, from the store in use where it keeps it."""
+    if not _STORES:
+        return chart_cell(crane, boom_length, radius, clearance=False)
+    kept = _STORES[-1].cells(crane)
+    cell = kept.get((boom_length, radius))
+    if cell is None:
+        cell = kept[(boom_length, radius)] = chart_cell(crane, boom_length, radius, clearance=False)
+    return cell
 
 
 @dataclass(frozen=True)
@@ -111,8 +170,8 @@ def model_grid(crane: Crane) -> PublishedChart:
     """
     grid = _GRIDS.get(crane)
     if grid is None:
-        loads = tuple(tuple(_model_rating(chart_cell(crane, length, radius, clearance=False))
-                            for length in crane.boom_lengths) for radius in crane.chart_radii)
+        loads = tuple(tuple(_model_rating(_model_cell(crane, length, radius)) for length in crane.boom_lengths)
+                      for radius in crane.chart_radii)
         grid = _GRIDS[crane] = PublishedChart(crane.boom_lengths, crane.chart_radii, loads)
     return grid
 
@@ -154,7 +213,7 @@ def rate(crane: Crane, boom_length: float, radius: float, interpolate: bool = Fa
     if crane.published_chart is not None:
         readings.append(read_chart(published_ceiling(crane), boom_length, radius, PUBLISHED_CHART, interpolate))
     booms = bracket(crane.boom_lengths, boom_length) or []
-    here = tuple(chart_cell(crane, crane.boom_lengths[j], radius, clearance=False) for j, _ in booms
+    here = tuple(_model_cell(crane, crane.boom_lengths[j], radius) for j, _ in booms
                  if crane.reaches(crane.boom_lengths[j], radius))
     # the model at this radius, its own rating: the published chart is read at its listed radii
     here = tuple(replace(c, rated_load_kg=_model_rating(c)) for c in here)
