@@ -40,7 +40,7 @@ bench: $(BIN)/crane-advisor
 # the API pages are generated afresh into docs/api from the package's docstrings.
 docs: $(BIN)/crane-advisor
 	rm -rf docs/api docs/_build
-	$(BIN)/sphinx-build -W --keep-going -b html docs docs/_build/html
+	$(BIN)/sphinx-build -W --keep-going -j auto -b html docs docs/_build/html
 	@echo "open docs/_build/html/index.html"
 
 # Refresh the lock after changing the dependencies in pyproject.toml (UPGRADE=1: newest releases).

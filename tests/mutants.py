@@ -410,6 +410,16 @@ MUTANTS = [
       "        if False:", "tests/test_lift_file.py::test_the_reeving_takes_the_specs_line_pull"),
     M("an option does not override the file", "crane_advisor/cli/lift_file.py", "            node[path[-1]] = value",
       "            node.setdefault(path[-1], value)", "tests/test_lift_file.py::test_the_options_override_the_file"),
+    # ---------------------------------------------------------------- the scan's fine band (issue 25)
+    M("the fine band below the first failure not walked", "crane_advisor/envelope/scan.py",
+      "    for speed in fine_speeds(failed, max_speed, settings):  # back over the band below it at half the step",
+      "    for speed in []:", "tests/test_screening.py::test_a_failure_pocket_in_the_fine_band_sets_the_limit_screened_or_not"),
+    M("a verdict flip far from the threshold not a miss", "crane_advisor/envelope/screening.py",
+      "    at_threshold = all(abs(s.min_stability_margin - threshold) <= tolerance for s in (screen, reference))",
+      "    at_threshold = True", "tests/test_screening.py"),
+    M("a drive overpowered in one engine only not a miss", "crane_advisor/envelope/screening.py",
+      "    return not (at_threshold and screen.outcome in MARGIN_OUTCOMES and reference.outcome in MARGIN_OUTCOMES)",
+      "    return not at_threshold", "tests/test_screening.py"),
     # ---------------------------------------------------------------- the model's cells kept
     M("a kept cell never read", RATE, "    cell = kept.get((boom_length, radius))", "    cell = None",
       "tests/test_lift_cache.py::test_kept_cells_rate_as_computed_ones_and_a_rerun_rates_no_cell"),

@@ -29,7 +29,9 @@ def test_the_site_builds_without_warnings(tmp_path: Path) -> None:
     source = tmp_path / "docs"
     shutil.copytree(DOCS, source, ignore=shutil.ignore_patterns("_build", "api"))
     done = subprocess.run(
-        [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-b", "html", "-q", "-d", str(tmp_path / "doctrees"),
+        # -j auto: 79 -> 55 s on 2 cores
+        [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-b", "html", "-q", "-j", "auto",
+         "-d", str(tmp_path / "doctrees"),
          str(source), str(tmp_path / "html")],
         cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0 and "WARNING" not in done.stderr and "ERROR" not in done.stderr, done.stderr[-20000:]

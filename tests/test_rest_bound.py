@@ -235,8 +235,8 @@ def test_an_envelope_with_early_stops_equals_one_without():
 
     spec = load_spec(ROOT / "crane_specs" / "lab-crane.yaml")
     common = dict(boom_lengths_m=(0.9144,), scan_step=0.2, resolution=0.05)
-    early = compute_envelope(spec, EnvelopeSettings(**common), jobs=1, cache_dir=None)
-    whole = compute_envelope(spec, EnvelopeSettings(early_stop=False, **common), jobs=1, cache_dir=None)
+    early = compute_envelope(spec, EnvelopeSettings(**common), jobs=2, cache_dir=None)
+    whole = compute_envelope(spec, EnvelopeSettings(early_stop=False, **common), jobs=2, cache_dir=None)
     assert [r.model_dump() for r in early.rows] == [r.model_dump() for r in whole.rows]
     assert sum(r.unshaped is not None for r in early.rows) >= 5
     # each scan's speed found was simulated again to its end: one more simulation per scan at most

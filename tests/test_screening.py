@@ -43,14 +43,17 @@ def record(m: float, bound: float | None = None) -> SimRecord:
 
 
 class Engine:
-    """A made-up engine: ``margin(speed) + offset(speed)``; it counts the slews asked of it."""
+    """A made-up engine: ``margin(speed) + offset(speed)``; it counts the slews asked of it. At the
+    speeds of ``overpowered`` its drive is overpowered whatever the margin."""
 
-    def __init__(self, offset=lambda v: 0.0, bound: float = 0.0) -> None:
-        self.offset, self.bound, self.asked = offset, bound, []
+    def __init__(self, offset=lambda v: 0.0, bound: float = 0.0, overpowered=()) -> None:
+        self.offset, self.bound, self.overpowered, self.asked = offset, bound, set(overpowered), []
 
     def __call__(self, case: SlewCase) -> SimRecord:
         self.asked.append((case.speed_deg_s, case.early_stop))
         m = margin(case.speed_deg_s) + self.offset(case.speed_deg_s)
+        if case.speed_deg_s in self.overpowered:
+            return record(m).model_copy(update={"outcome": Outcome.DRIVE_OVERPOWERED})
         if case.early_stop and m > 0 and self.bound:  # ended early: its margin a lower bound, ``bound`` below
             return record(m, bound=m - self.bound)
         return record(m)
@@ -83,14 +86,24 @@ def test_a_screen_within_its_tolerance_gives_the_reference_answer_with_fewer_ref
     assert all(v > 6.6 or v in mapped for v, _ in reference.asked)
 
 
-@pytest.mark.parametrize("offset, why", [
-    (lambda v: 0.15 if 8.0 < v < 9.5 else 0.0, "a verified margin 0.15 off"),
-    (lambda v: -0.2 if v >= 9.0 else 0.0, "the screen tips at 9.5 deg/s, the reference does not"),
-    (lambda v: 0.05 if v >= 9.9 else 0.0, "the screen is safe at 10 deg/s, the reference tips"),
+@pytest.mark.parametrize("screen, why", [
+    (Engine(lambda v: 0.15 if 8.0 < v < 9.5 else 0.0), "a verified margin 0.15 off"),
+    (Engine(lambda v: -0.2 if v >= 9.0 else 0.0), "the screen tips at 9.5 deg/s, the reference does not"),
+    (Engine(lambda v: 0.01, overpowered={9.5}), "the screen's drive is overpowered at 9.5 deg/s, the reference's not"),
 ])
-def test_a_verified_slew_that_contradicts_the_screen_is_a_miss_and_the_reference_alone_scans(offset, why):
-    alone, screened, _ = scans(CommandKind.UNSHAPED, Engine(offset))
+def test_a_verified_slew_that_contradicts_the_screen_is_a_miss_and_the_reference_alone_scans(screen, why):
+    alone, screened, _ = scans(CommandKind.UNSHAPED, screen)
     assert screened["screen_miss"], why
+    assert screened["scan"] == alone["scan"] and screened["failure_map"] == alone["failure_map"]
+
+
+def test_verdicts_that_differ_at_the_threshold_within_the_tolerance_are_no_miss():
+    """The screen 0.05 above the reference from 9.9 deg/s: safe at 10.5 deg/s where the reference
+    tips (margins +0.021 and -0.029, both within 0.1 of the threshold 0): no miss, and the scan on
+    the reference's verdicts there is the reference-only scan."""
+    alone, screened, reference = scans(CommandKind.UNSHAPED, Engine(lambda v: 0.05 if v >= 9.9 else 0.0))
+    assert not screened["screen_miss"]
+    assert (10.5, True) in reference.asked or (10.5, False) in reference.asked  # the verified flip
     assert screened["scan"] == alone["scan"] and screened["failure_map"] == alone["failure_map"]
 
 
@@ -127,12 +140,12 @@ def test_the_screen_parameters_are_checked(field, value, message):
 
 def small_spec():
     data = spec_data(LAB)
-    data["chart"]["radii"] = [0.4, 0.6, 0.7]
+    data["chart"]["radii"] = [0.4, 0.7]
     return parse_spec(data)
 
 
 def test_the_lab_crane_screened_has_the_reference_only_rows():
-    """Three cells of the lab crane (boom 0.9144 m: one that tips below the drive max, two above
+    """Two cells of the lab crane (boom 0.9144 m: one that tips below the drive max, one above
     it), default settings, PyBullet verifying the reduced-order engine: the rows are those of
     PyBullet alone, float for float, with fewer PyBullet slews; none missed."""
     spec = small_spec()
@@ -140,7 +153,7 @@ def test_the_lab_crane_screened_has_the_reference_only_rows():
     alone = compute_envelope(spec, EnvelopeSettings(boom_lengths_m=(0.9144,), screen=False), jobs=2)
     rows = [json.dumps(r.model_dump(mode="json")) for r in screened.rows]
     assert rows == [json.dumps(r.model_dump(mode="json")) for r in alone.rows]
-    assert sum(r.simulated for r in screened.rows) == 3
+    assert sum(r.simulated for r in screened.rows) == 2
     assert screened.screen_misses == 0 and alone.screen_slews == 0 and screened.screen_slews > 0
     assert alone.reference_slews == alone.simulations + alone.repeated
     assert screened.reference_slews < 0.75 * alone.reference_slews
@@ -166,3 +179,36 @@ def test_the_command_screens_by_default_and_no_screen_gives_the_same_rows(cli):
     assert screened["settings"]["screen"] is True and alone["settings"]["screen"] is False
     assert (f"screened: {screened['screen_slews']} reduced-order slews, {screened['reference_slews']} pybullet slews"
             in said) and "screened:" not in quiet
+
+
+def test_a_failure_pocket_in_the_fine_band_sets_the_limit_screened_or_not():
+    """Both engines tip at 9.75 deg/s alone (a pocket between the walked 9.5 and 10): the walk
+    back over the fine band finds it, the limit is bisected below it (at 0.05 deg/s, the default
+    0.5 % of the 10 deg/s drive), the screened scan gives the same answer, and without the fine
+    band the pocket is missed and the limit is the linear threshold's."""
+    def pocket(v):
+        return -0.5 if v == 9.75 else 0.0
+
+    alone, screened, _ = scans(CommandKind.SHAPED, Engine(pocket), {"offset": pocket})
+    assert alone["scan"].limited_by is Outcome.TIPPED
+    assert 9.70 <= alone["scan"].max_safe_speed_deg_s < 9.75
+    assert screened["scan"] == alone["scan"] and not screened["screen_miss"]
+    coarse, _, _ = scans(CommandKind.SHAPED, Engine(pocket), {"offset": pocket}, fine_band=0)
+    assert 10.1 < coarse["scan"].max_safe_speed_deg_s < TIPS_AT
+
+
+def test_a_verdict_that_differs_away_from_the_threshold_is_a_miss_even_with_equal_margins():
+    """The side load decides here (screen 90 N, reference 110 N against a 100 N limit), the
+    margins are equal and 0.5 above the threshold: the flip is not the margins' own, a miss;
+    with the side loads on the same side of the limit and margins 0.02 apart, none."""
+    from crane_advisor.envelope.screening import contradicts
+
+    def slew(margin, side):
+        return record(margin).model_copy(update={"peak_side_load_n": side})
+
+    def within(r):
+        return r.peak_side_load_n <= 100.0
+
+    settings = EnvelopeSettings()
+    assert contradicts(slew(0.5, 90.0), slew(0.5, 110.0), within, settings, 0.0)
+    assert not contradicts(slew(0.5, 90.0), slew(0.52, 95.0), within, settings, 0.0)

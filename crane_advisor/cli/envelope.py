@@ -73,8 +73,9 @@ def envelope(
     jobs: JobsOpt = None,
     load_fraction: Annotated[float | None, typer.Option("--load-fraction", help="Load as a fraction of the tipping load (default: the rated load).", metavar="F")] = None,
     speed_fractions: Annotated[str, typer.Option("--speed-fractions", help="Failure-map speeds, fractions of the max slew speed.", metavar="F,F,...")] = "0.5,0.75,1",
-    resolution: Annotated[float, typer.Option("--resolution", help="Safe-speed resolution, fraction of the max slew speed.", metavar="F")] = 0.01,
+    resolution: Annotated[float, typer.Option("--resolution", help="Safe-speed resolution, fraction of the max slew speed.", metavar="F")] = 0.005,
     scan_step: Annotated[float, typer.Option("--scan-step", help="Scan step, fraction of the max slew speed.", metavar="F")] = 0.05,
+    fine_band: Annotated[int, typer.Option("--fine-band", help="Scan steps below the first failure walked again at half the step (0: none).", metavar="N")] = 2,
     scan_limit: Annotated[float, typer.Option("--scan-limit", help="Scan up to this multiple of the max slew speed.", metavar="X")] = 2.0,
     shaper: ShaperTypeOpt = None,
     dl: DlOpt = None,
@@ -131,7 +132,7 @@ def envelope(
             settings = _settings(
                 crane, boom_length, engine=engine, load_fraction=load_fraction,
                 speed_fractions=_fractions(speed_fractions), scan_step=scan_step, resolution=resolution,
-                scan_limit=scan_limit, shaper=shaper_type, shaper_params=tuple(shaper_params(shaper_type, dl=dl).items()),
+                fine_band=fine_band, scan_limit=scan_limit, shaper=shaper_type, shaper_params=tuple(shaper_params(shaper_type, dl=dl).items()),
                 early_stop=not no_early_stop, reserve=reserve, screen=not no_screen,
             )
         except CraneAdvisorError as error:
@@ -390,8 +391,7 @@ def _print_envelopes(entries: list[tuple[str | None, "Envelope"]], u: "UnitSyste
                  else f"kept the {100 * settings.reserve:g} % stability reserve + {100 * ENGINE_ALLOWANCE:g} % for the"
                  " disagreement between engines, with no lift-off and the boom's side load within its limit (the"
                  " advice's criterion)")
-    scan = (f"max safe speed: every scanned speed up to it {criterion} (scan step {100 * settings.scan_step:g} %,"
-            f" resolution {100 * settings.resolution:g} %")
+    scan = f"max safe speed: every scanned speed up to it {criterion} ({settings.scan_words}"
     if first.slope is not None:
         slew += f", on {first.slope['statement']} ({_FALL_LINE})"
     if fleet:

@@ -1,10 +1,13 @@
 """The max-safe-speed scan: never a safe speed above a failure.
 
 Tip-over is not monotonic in commanded speed (the stop can fall in or out of phase with
-the swing), so the scan walks up in steps of ``scan_step`` x max speed, stops at the
-first failure and bisects between it and the last safe speed down to ``resolution``.
-The reported speed V has every scanned speed up to V simulated safe, and so has every
-other speed the caller simulated anyway (the failure map's) below V. (An envelope's scanned
+the swing), so the scan walks up in steps of ``scan_step`` x max speed and stops at the
+first failure; near it, where a failure pocket between two walked speeds matters most, the
+walk goes back over the last ``fine_band`` steps below it at half the step
+(:func:`fine_speeds`; a failure there is the first failure); then it bisects between the
+first failure and the last safe speed down to ``resolution``. The reported speed V has every
+walked speed up to V simulated safe, and so has every other speed the caller simulated
+anyway (the failure map's) below V. (An envelope's scanned
 slews may end once their verdict is decided for the rest, :mod:`crane_advisor.dynamics.rest_bound`:
 simulated to the point where a tested bound proves the rest safe.)
 """
@@ -17,7 +20,7 @@ from typing import Any
 
 from crane_advisor.envelope.settings import EnvelopeSettings
 
-__all__ = ["scan_max_safe_speed", "scan_budget", "round_speed", "walk_speeds", "walk_budget"]
+__all__ = ["scan_max_safe_speed", "scan_budget", "round_speed", "walk_speeds", "walk_budget", "fine_speeds"]
 
 
 def round_speed(value: float) -> float:
@@ -71,6 +74,38 @@ def walk_speeds(max_speed: float, settings: EnvelopeSettings, also: Iterable[flo
                   | {round_speed(v) for v in also if 0 < round_speed(v) <= top})
 
 
+def fine_speeds(failed: float, max_speed: float, settings: EnvelopeSettings) -> list[float]:
+    """The half-step speeds the walk goes back over below its first failure ``failed``: the
+    midpoints ``(k + 1/2) scan_step max_speed`` of the scan grid within ``fine_band`` steps
+    below it, above 0.
+
+    Parameters
+    ----------
+    failed : float
+        The walk's first failure, deg/s.
+    max_speed : float
+        The drive's max slew speed, deg/s.
+    settings : EnvelopeSettings
+        The scan's step and fine band.
+
+    Returns
+    -------
+    list of float
+        deg/s, rising, each :func:`round_speed`-ed.
+
+    Examples
+    --------
+    >>> settings = EnvelopeSettings(scan_step=0.1, resolution=0.01, fine_band=2)
+    >>> fine_speeds(5.0, 10.0, settings), fine_speeds(1.0, 10.0, settings), fine_speeds(3.2, 10.0, settings)
+    ([3.5, 4.5], [0.5], [1.5, 2.5])
+    """
+    step = settings.scan_step * max_speed
+    band = settings.fine_band * step
+    k = int(math.floor(failed / step - 0.5 + 1e-9))  # the highest midpoint below the failure
+    speeds = {round_speed((j + 0.5) * step) for j in range(k, k - settings.fine_band - 1, -1) if j >= 0}
+    return sorted(v for v in speeds if failed - band - 1e-9 * step < v < failed)
+
+
 def scan_max_safe_speed(
     simulate: Callable[[float], Any],
     safe: Callable[[Any], bool],
@@ -110,21 +145,40 @@ def scan_max_safe_speed(
 
     Examples
     --------
-    >>> settings = EnvelopeSettings(scan_step=0.1, resolution=0.05, scan_limit=1.0)
+    >>> settings = EnvelopeSettings(scan_step=0.1, resolution=0.025, scan_limit=1.0)
     >>> speed, result, limited, failure = scan_max_safe_speed(lambda v: v, lambda v: v < 0.62, 1.0, settings)
     >>> speed, limited, failure
-    (0.6, False, 0.65)
+    (0.6, False, 0.625)
+
+    A failure pocket at 0.55 between the walked 0.5 and 0.6 is found by the walk back at half
+    the step, and sets the limit (bisected below it):
+
+    >>> pocket = scan_max_safe_speed(lambda v: v, lambda v: v < 0.62 and v != 0.55, 1.0, settings)
+    >>> pocket[0], pocket[3]
+    (0.525, 0.55)
     """
-    last_safe, last_result, failed, failure = 0.0, None, None, None
+    walked: dict[float, Any] = {}  # the safe speeds walked
+    failed, failure = None, None
     for speed in walk_speeds(max_speed, settings, also):
         result = simulate(speed)
         if not safe(result):
             failed, failure = speed, result
             break
-        last_safe, last_result = speed, result
+        walked[speed] = result
     if failed is None:
-        return last_safe, last_result, True, None
-    low, high = last_safe, failed
+        last = max(walked, default=0.0)
+        return last, walked.get(last), True, None
+    for speed in fine_speeds(failed, max_speed, settings):  # back over the band below it at half the step
+        if speed in walked:
+            continue
+        result = simulate(speed)
+        if not safe(result):
+            failed, failure = speed, result
+            break
+        walked[speed] = result
+    low = max((v for v in walked if v < failed), default=0.0)
+    last_result = walked.get(low)
+    high = failed
     while high - low > settings.resolution * max_speed * (1 + 1e-9):
         mid = round_speed(0.5 * (low + high))
         result = simulate(mid)
@@ -136,8 +190,8 @@ def scan_max_safe_speed(
 
 
 def scan_budget(settings: EnvelopeSettings, failure_map: bool) -> int:
-    """Most simulations one scan with ``settings`` can take: every scan speed, the
-    bisection, and the failure map's speeds when ``failure_map``.
+    """Most simulations one scan with ``settings`` can take: every scan speed, the walk back
+    over the fine band, the bisection, and the failure map's speeds when ``failure_map``.
 
     Parameters
     ----------
@@ -151,7 +205,7 @@ def scan_budget(settings: EnvelopeSettings, failure_map: bool) -> int:
     int
     """
     bisection = int(math.ceil(math.log2(settings.scan_step / settings.resolution))) + 1
-    return walk_budget(settings, failure_map) + bisection
+    return walk_budget(settings, failure_map) + settings.fine_band + bisection
 
 
 def walk_budget(settings: EnvelopeSettings, failure_map: bool) -> int:

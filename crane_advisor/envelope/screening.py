@@ -3,8 +3,9 @@ the slews that decide it (issue 25's multi-fidelity scan).
 
 The reference-only scan (:func:`.scan.scan_max_safe_speed`) walks up the scan speeds to the
 first failure and bisects below it; its answer depends on the reference verdicts at the
-walked speeds and at the bisection's. Screened, the walk is first taken by the screen (the
-reduced-order engine, whole slews) up to its first failure, then:
+walked speeds (the fine band's below the first failure among them, :func:`.scan.fine_speeds`)
+and at the bisection's. Screened, the walk is first taken by the screen (the reduced-order
+engine, whole slews) up to its first failure, then:
 
 * **Verified** by the reference engine, in walk order: the screen's first failure and the two
   walked speeds below it (the bracket around the threshold, and the found speed's neighbours),
@@ -16,9 +17,11 @@ reduced-order engine, whole slews) up to its first failure, then:
 * **Trusted**: every other walked speed below the screen's first failure keeps the screen's
   verdict (safe). The bisection is the reference engine's alone, and so is every slew whose
   numbers are reported (the failure map, the slew at the speed found, the failure above it).
-* **A screen miss**: a verified slew whose verdict differs from the screen's, or whose least
-  margin differs from the screen's by more than ``screen_tolerance``
-  (:data:`~.settings.SCREEN_TOLERANCE`, either way). A verified slew that ended early has its
+* **A screen miss**: a verified slew whose least margin differs from the screen's by more than
+  ``screen_tolerance`` (:data:`~.settings.SCREEN_TOLERANCE`, either way), or whose verdict
+  differs from the screen's, except at the threshold: where both margins lie within the
+  tolerance of it and both outcomes are the margin's (ok, reserve lost, lifted, tipped), the
+  verdicts may differ as the margins do (:func:`contradicts`). A verified slew that ended early has its
   margin as a lower bound (:mod:`crane_advisor.dynamics.rest_bound`): when that bound is more
   than the tolerance below the screen's margin, the slew is simulated again to its end and its
   own margin compared (on the lab crane's 0.9144 m boom, 3 of 14 scans had such a bound, 0.17
@@ -27,11 +30,13 @@ reduced-order engine, whole slews) up to its first failure, then:
 
 The error model is this one stated bound: the screen's margin is taken to be at most
 ``screen_margin`` above the reference engine's at any speed of the cell, and a cell whose
-verified slews show more than ``screen_tolerance`` (below it) falls back. With no miss, the
-reference engine's verdicts at the verified speeds are the screen's, so the walk stops at the
-same first failure as the reference-only walk would, provided every trusted speed is safe in
-the reference engine too (the bound); from there the scan is the reference-only scan's, slew
-for slew. The rows are then identical to a reference-only run's (tests/test_screening.py on
+verified slews show more than ``screen_tolerance`` (below it) falls back. The scan itself
+runs on the reference engine's verdicts at every speed but the trusted ones, so it stops at
+the same first failure as the reference-only walk would, and bisects alike, provided every
+trusted speed is safe in the reference engine too (the bound): a speed above the screen's
+first failure, where the reference is safe and walks on, or in the fine band below the first
+failure, was never screened and is the reference's. From there the scan is the reference-only scan's, slew for
+slew. The rows are then identical to a reference-only run's (tests/test_screening.py on
 the lab crane, benchmarks/bench_screening.py on whole envelopes). No brackets are narrowed.
 """
 
@@ -40,9 +45,14 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Any, Protocol, TypeVar
 
+from crane_advisor.dynamics.outcome import Outcome
 from crane_advisor.envelope.settings import SCREEN_SIDE_LOAD_FRACTION, EnvelopeSettings
 
-__all__ = ["Slew", "verified_speeds", "contradicts", "screened_scan"]
+__all__ = ["Slew", "verified_speeds", "contradicts", "screened_scan", "MARGIN_OUTCOMES"]
+
+#: The outcomes a stability margin decides: near the threshold, the screen and the reference
+#: may name different ones of these without contradicting each other.
+MARGIN_OUTCOMES = frozenset({Outcome.OK, Outcome.RESERVE_LOST, Outcome.LIFTED, Outcome.TIPPED})
 
 #: What a scan returns: (speed, result at it, limited, failure above it), :func:`.scan.scan_max_safe_speed`.
 ScanOutcome = tuple[float, Any, bool, Any]
@@ -60,6 +70,10 @@ class Slew(Protocol):
     @property
     def peak_side_load_n(self) -> float:
         """Largest boom side load at the tip, N."""
+
+    @property
+    def outcome(self) -> Outcome:
+        """What happened."""
 
     @property
     def decided_at_s(self) -> float | None:
@@ -123,10 +137,13 @@ def verified_speeds(walk: Sequence[float], screened: dict[float, S], safe: Calla
     return out
 
 
-def contradicts(screen: S, reference: S, safe: Callable[[S], bool],
-                settings: EnvelopeSettings) -> bool:
-    """Whether a verified slew contradicts the screen: another verdict, or a least stability
-    margin off by more than ``settings.screen_tolerance`` either way.
+def contradicts(screen: S, reference: S, safe: Callable[[S], bool], settings: EnvelopeSettings,
+                threshold: float) -> bool:
+    """Whether a verified slew contradicts the screen: a least stability margin off by more than
+    ``settings.screen_tolerance`` either way, or another verdict, except where the two margins
+    both lie within that tolerance of ``threshold`` and both outcomes are the margin's own
+    (ok, reserve lost, lifted, tipped): there the verdicts may differ as the margins do, within
+    the error model, and the reference's verdict is the one the scan uses.
 
     Parameters
     ----------
@@ -136,13 +153,35 @@ def contradicts(screen: S, reference: S, safe: Callable[[S], bool],
         A slew's verdict.
     settings : EnvelopeSettings
         The screen's tolerance.
+    threshold : float
+        The margin at which ``safe`` fails.
 
     Returns
     -------
     bool
+
+    Examples
+    --------
+    >>> from crane_advisor.envelope.cache import SimRecord
+    >>> def slew(outcome, margin):
+    ...     return SimRecord(outcome=outcome, tipped=outcome is Outcome.TIPPED, reached_target=True,
+    ...                      min_stability_margin=margin, peak_swing_deg=1.0, peak_side_load_n=0.0,
+    ...                      completion_time_s=1.0, residual_swing_deg=0.1, refined=False, unresolved=False)
+    >>> def upright(r):
+    ...     return r.outcome is not Outcome.TIPPED
+    >>> settings = EnvelopeSettings()
+    >>> contradicts(slew(Outcome.OK, 0.02), slew(Outcome.TIPPED, -0.01), upright, settings, 0.0)
+    False
+    >>> contradicts(slew(Outcome.OK, 0.3), slew(Outcome.TIPPED, 0.25), upright, settings, 0.0)
+    True
     """
-    return (safe(screen) != safe(reference)
-            or abs(screen.min_stability_margin - reference.min_stability_margin) > settings.screen_tolerance)
+    if abs(screen.min_stability_margin - reference.min_stability_margin) > settings.screen_tolerance:
+        return True
+    if safe(screen) == safe(reference):
+        return False
+    tolerance = settings.screen_tolerance
+    at_threshold = all(abs(s.min_stability_margin - threshold) <= tolerance for s in (screen, reference))
+    return not (at_threshold and screen.outcome in MARGIN_OUTCOMES and reference.outcome in MARGIN_OUTCOMES)
 
 
 def screened_scan(walk: Sequence[float], screen: Callable[[float], S], reference: Callable[[float], S],
@@ -156,7 +195,7 @@ def screened_scan(walk: Sequence[float], screen: Callable[[float], S], reference
     Parameters
     ----------
     walk : sequence of float
-        The scan's walked speeds, rising, deg/s.
+        The scan's walk speeds, rising, deg/s (:func:`.scan.walk_speeds`).
     screen : callable
         Speed (deg/s) -> the screen's slew.
     reference : callable
@@ -186,13 +225,14 @@ def screened_scan(walk: Sequence[float], screen: Callable[[float], S], reference
         screened[speed] = screen(speed)
         if not safe(screened[speed]):
             break
-    verified = verified_speeds(walk, screened, safe, settings, side_limit_n, also, threshold)
+    level = max(settings.thresholds) if threshold is None else threshold
+    verified = verified_speeds(walk, screened, safe, settings, side_limit_n, also, level)
     for speed in verified:
         record = reference(speed)
         if (record.decided_at_s is not None
                 and screened[speed].min_stability_margin - record.min_stability_margin > settings.screen_tolerance):
             record = whole(speed)  # its margin a bound below the screen's: the whole slew's decides
-        if contradicts(screened[speed], record, safe, settings):
+        if contradicts(screened[speed], record, safe, settings, level):
             return None
     trusted = {speed: screened[speed] for speed in screened if speed not in verified}
 

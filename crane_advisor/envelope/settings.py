@@ -94,6 +94,8 @@ SCREEN_SIDE_LOAD_FRACTION = 0.9
 MAX_SCAN_LIMIT = 10.0
 MAX_SCAN_STEPS = 200
 MAX_SPEED_FRACTIONS = 20
+#: Most scan steps below the first failure the walk goes over again at half the step.
+MAX_FINE_BAND = 10
 
 
 class _Model(BaseModel):
@@ -126,7 +128,9 @@ class EnvelopeSettings(_Model):
     load_fraction: float | None = Field(default=None, description="None: rated load; else x tipping load")
     speed_fractions: tuple[float, ...] = Field(default=(0.5, 0.75, 1.0), min_length=1, description="failure map")
     scan_step: float = Field(default=0.05, description="fraction of the max speed")
-    resolution: float = Field(default=0.01, description="fraction of the max speed")
+    resolution: float = Field(default=0.005, description="fraction of the max speed")
+    fine_band: int = Field(default=2, description="scan steps below the first failure walked again at half the"
+                           " step (0: none)")
     scan_limit: float = Field(default=2.0, description="scan up to this multiple of the max speed")
     shaper: ShaperType = ShaperType.MUMZV
     shaper_params: tuple[tuple[str, float], ...] = Field(default_factory=default_param_items)
@@ -158,6 +162,8 @@ class EnvelopeSettings(_Model):
                 f"scan step: {self.scan_step:g} up to {self.scan_limit:g} x the max speed is"
                 f" {self.scan_limit / self.scan_step:.0f} scan speeds per cell; at most {MAX_SCAN_STEPS}"
             )
+        if not 0 <= self.fine_band <= MAX_FINE_BAND:
+            raise ValueError(f"fine band: must lie in [0, {MAX_FINE_BAND}] scan steps, got {self.fine_band}")
         if self.scan_step / self.resolution > MAX_SCAN_STEPS:
             raise ValueError(f"resolution: at least scan step / {MAX_SCAN_STEPS}, got {self.resolution:g}")
         if self.load_fraction is not None and not 0 < self.load_fraction <= 1.5:
@@ -191,6 +197,19 @@ class EnvelopeSettings(_Model):
         early stop): 0, and the reserve with its allowance for the engines (:data:`ENGINE_ALLOWANCE`)
         when there is one."""
         return (0.0,) if self.reserve is None else (0.0, self.reserve + ENGINE_ALLOWANCE)
+
+    @property
+    def scan_words(self) -> str:
+        """The scan's steps in words, in percent of the drive max.
+
+        Examples
+        --------
+        >>> EnvelopeSettings().scan_words
+        'steps of 5 %, 2.5 % over the last 10 % below the first failure, refined to 0.5 %'
+        """
+        fine = (f", {50 * self.scan_step:g} % over the last {100 * self.fine_band * self.scan_step:g} % below the"
+                " first failure" if self.fine_band else "")
+        return f"steps of {100 * self.scan_step:g} %{fine}, refined to {100 * self.resolution:g} %"
 
     @property
     def screen_engine(self) -> Engine | None:

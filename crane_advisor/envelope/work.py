@@ -129,7 +129,7 @@ def task_budget(task: Task, settings: EnvelopeSettings) -> int:
     int
     """
     unshaped = task.command is CommandKind.UNSHAPED
-    screen = 0 if settings.screen_engine is None else walk_budget(settings, unshaped)  # the screen's walk
+    screen = 0 if settings.screen_engine is None else walk_budget(settings, unshaped)
     return scan_budget(settings, unshaped) + (1 if settings.early_stop else 0) + screen
 
 

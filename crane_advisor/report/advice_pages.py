@@ -333,8 +333,8 @@ def advisory_section(ctx: Layout) -> list:
     story += [
         CondPageBreak(200),
         p("2.2 Details: max safe speeds", st["h2"]),
-        p(f"<b>Max safe speed</b>: every commanded speed scanned up to it (steps of {escape(fmt_percent(s.scan_step))}"
-          f" of the drive max, refined to {escape(fmt_percent(s.resolution))}) ended ok"
+        p(f"<b>Max safe speed</b>: every commanded speed scanned up to it ({escape(s.scan_words)} of the drive max)"
+          " ended ok"
           + (" or with a side lifted (the seed's criterion)" if s.reserve is None else "") + "."
           " Failures do not grow steadily with speed, so a speed above a failed one is never reported safe."
           f" <b>'&gt;='</b>: safe up to the scan limit ({escape(fmt_speed(scan_top))} = {s.scan_limit:g} x drive"

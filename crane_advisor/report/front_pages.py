@@ -80,7 +80,7 @@ def title_section(ctx: Layout) -> list:
         ("Simulated slew", f"{s.end_deg - s.start_deg:g} deg, {s.start_deg:g} -> {s.end_deg:g} deg"
          " (boom from the side to over the rear), each cell at its rated load"),
         ("Speed scan", f"failure map at {', '.join(fmt_percent(f) for f in s.speed_fractions)} of the drive max;"
-         f" safe-speed scan in steps of {fmt_percent(s.scan_step)}, resolution {fmt_percent(s.resolution)},"
+         f" safe-speed scan in {s.scan_words} of the drive max,"
          f" up to {s.scan_limit:g} x drive max = {fmt_speed(scan_top)}"),
         ("Screening", _screening(env, a.engine.value)),
         ("Shaper", f"{a.shaper.name.upper()}" + "".join(f", {k} {v:g}" for k, v in s.shaper_params)
