@@ -10,7 +10,13 @@ PyBullet screened, cold, against the same check with the reduced-order engine pl
 slews it verified (their time at the reference-only lift's time per slew); and the command run
 twice with one fresh cache, the second run's wall time.
 
+With ``--old-scan`` (issue 25, item 4) the reference-only run is the scan of before the fine
+band: no walk back at half the step below the first failure and a 1 % resolution
+(``fine_band=0, resolution=0.01``), beside the screened one at the default, finer scan; the rows
+then differ where the finer scan found more.
+
     python benchmarks/bench_screening.py [--spec lab-crane.yaml ...] [--boom-length L] [--jobs 2] [--no-lift]
+                                         [--old-scan]
 """
 
 from __future__ import annotations
@@ -102,6 +108,8 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--scan-step", type=float, default=0.05)
     parser.add_argument("--no-lift", action="store_true", help="leave out the lift's timing")
+    parser.add_argument("--old-scan", action="store_true",
+                        help="the reference-only run without the fine band, at 1 %% resolution")
     args = parser.parse_args()
     yardstick = bare_loop_seconds()
     print(f"yardstick (bare PyBullet loop): {yardstick:.2f} s", flush=True)
@@ -110,8 +118,9 @@ def main() -> None:
         lengths = tuple(args.boom_length) if args.boom_length else None
         runs = {}
         for screen in (True, False):
+            old = {"fine_band": 0, "resolution": min(0.01, args.scan_step)} if args.old_scan and not screen else {}
             settings = EnvelopeSettings(boom_lengths_m=lengths, screen=screen, scan_step=args.scan_step,
-                                        resolution=min(0.01, args.scan_step))
+                                        **({"resolution": min(0.005, args.scan_step)} | old))
             start = time.perf_counter()
             envelope = compute_envelope(spec, settings, jobs=args.jobs, cache_dir=None)
             runs[screen] = (time.perf_counter() - start, envelope)
@@ -121,10 +130,13 @@ def main() -> None:
         print(f"{spec.name}: {cells} simulated cells, scan step {args.scan_step:g}, --jobs {args.jobs}")
         print(f"  screened:       {fast_s:7.1f} s = {fast_s / yardstick:5.1f} yardsticks; {fast.reference_slews}"
               f" reference slews, {fast.screen_slews} screen slews, {fast.screen_misses} screen misses")
+        scans = {run.settings.scan_words for run in (fast, ref)}
         print(f"  reference only: {ref_s:7.1f} s = {ref_s / yardstick:5.1f} yardsticks; {ref.reference_slews}"
               f" reference slews")
+        print(f"  scans: {' / '.join(sorted(scans))}")
+        same = sum(a == b for a, b in zip(rows_json(fast), rows_json(ref), strict=True))
         print(f"  time ratio {fast_s / ref_s:.2f}; reference slews {100 * share:.1f} % of the reference-only run's;"
-              f" rows identical: {rows_json(fast) == rows_json(ref)}", flush=True)
+              f" rows identical: {rows_json(fast) == rows_json(ref)} ({same} of {len(fast.rows)})", flush=True)
     if not args.no_lift:
         lift_timing(yardstick)
 

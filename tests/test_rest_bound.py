@@ -259,13 +259,17 @@ def test_mujoco_stops_early_with_the_same_verdicts(engine):
     assert out["decided"] >= 0.5 * out["slews"]
 
 
-def test_the_envelope_command_says_how_many_slews_ended_early(cli):
+def test_the_envelope_command_says_how_many_slews_ended_early(cli, write_spec):
     """`envelope` says how many scanned slews ended early; `--no-early-stop` runs them all
-    to their end and prints the same rows."""
+    to their end and prints the same rows (the lab crane at three radii)."""
     import json
     import re
 
-    args = ["envelope", str(ROOT / "crane_specs" / "lab-crane.yaml"), "--boom-length", "0.9144", "--no-cache",
+    from .conftest import LAB, spec_data
+
+    data = spec_data(LAB)
+    data["chart"]["radii"] = [0.4, 0.6, 0.7]
+    args = ["envelope", str(write_spec(data)), "--boom-length", "0.9144", "--no-cache",
             "--scan-step", "0.2", "--resolution", "0.1", "--json"]
     code, out, err = cli(*args)
     whole_code, whole_out, whole_err = cli(*args, "--no-early-stop")

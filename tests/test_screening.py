@@ -162,10 +162,13 @@ def test_the_lab_crane_screened_has_the_reference_only_rows():
         screened.reference_slews, screened.screen_slews, 0)
 
 
-def test_the_command_screens_by_default_and_no_screen_gives_the_same_rows(cli):
+def test_the_command_screens_by_default_and_no_screen_gives_the_same_rows(cli, write_spec):
     """``envelope --engine pybullet`` screens (its JSON and stderr say how the slews were split);
-    ``--no-screen`` runs PyBullet alone: the same rows and CSV, every slew a PyBullet one."""
-    args = ["envelope", LAB, "--boom-length", "0.9144", "--scan-step", "0.25", "--resolution", "0.1",
+    ``--no-screen`` runs PyBullet alone: the same rows and CSV, every slew a PyBullet one (the lab
+    crane at three radii: 0.4 m tips below the drive max)."""
+    data = spec_data(LAB)
+    data["chart"]["radii"] = [0.4, 0.6, 0.7]
+    args = ["envelope", write_spec(data), "--boom-length", "0.9144", "--scan-step", "0.25", "--resolution", "0.1",
             "--scan-limit", "1.5", "--speed-fractions", "1", "--no-cache"]
     runs = {}
     for name, extra in (("screened", []), ("alone", ["--no-screen"])):
