@@ -31,7 +31,10 @@ test: lint
 		&& command -v apt-get >/dev/null 2>&1 \
 		&& (apt-get update -qq && apt-get install -y -qq poppler-utils xvfb) >/dev/null 2>&1; } \
 		|| echo "note: poppler-utils or xvfb not installed: the PDF page-rendering or GUI test will be skipped"
-	$(BIN)/python -m pytest -q
+	@# the package's bytecode once (where PYTHONDONTWRITEBYTECODE is set, every command the tests run
+	@# would compile it again: 0.07-0.3 s each); the slowest tests listed at the end
+	$(BIN)/python -m compileall -q crane_advisor
+	$(BIN)/python -m pytest -q --durations=25
 
 bench: $(BIN)/crane-advisor
 	$(BIN)/python benchmarks/run_all.py
