@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.optimize import minimize_scalar
 
 from crane_advisor import Crane, load_spec
 from crane_advisor.core.errors import InputError
@@ -43,6 +44,16 @@ def test_segment_to_box_by_hand():
     assert segment_box_distance(np.array([-1.0, 0.5, 0.5]), np.array([2.0, 0.5, 0.5]), *UNIT_BOX) == 0.0
 
 
+def test_segment_to_box_degenerate_by_hand():
+    """A segment along an axis (no knot on the other two): the vertical rope from (3, 0, 5) down
+    to (3, 0, -5) passes the box's face x = 1 at 2 m. A point (both ends the same): its distance
+    to the nearest corner, (2, 2, 2) - (1, 1, 1): sqrt(3). A segment ending on a face: 0."""
+    assert segment_box_distance(np.array([3.0, 0, 5]), np.array([3.0, 0, -5]), *UNIT_BOX) == 2.0
+    point = np.array([2.0, 2, 2])
+    assert segment_box_distance(point, point, *UNIT_BOX) == pytest.approx(math.sqrt(3), abs=1e-15)
+    assert segment_box_distance(np.array([4.0, 0, 0]), np.array([1.0, 0, 0]), *UNIT_BOX) == 0.0
+
+
 @pytest.mark.parametrize("seed", range(5))
 def test_segment_to_box_matches_dense_sampling(seed):
     """Independent: the smallest distance of 200,001 points along the segment (spacing under
@@ -56,6 +67,28 @@ def test_segment_to_box_matches_dense_sampling(seed):
     gap = np.maximum(np.maximum(lo - points, points - hi), 0.0)
     brute = np.sqrt((gap**2).sum(axis=1)).min()
     assert segment_box_distance(a, b, lo, hi) == pytest.approx(brute, abs=5e-5 * np.linalg.norm(b - a) + 1e-12)
+    assert segment_box_distance(a, b, lo, hi) <= brute + 1e-12  # exact: never above a sampled point
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_segment_to_box_matches_a_bounded_minimiser(seed):
+    """Independent: scipy's bounded scalar minimiser of the (convex) distance along the segment,
+    to 1e-10 of the parameter, on random segments and boxes; the exact answer is never above it
+    and within 1e-9 m of it (the minimiser's step times the segment's length, 8 m at most, and
+    the square root's slope)."""
+    rng = np.random.default_rng(100 + seed)
+    a, b = rng.uniform(-4, 4, 3), rng.uniform(-4, 4, 3)
+    lo = rng.uniform(-1, 0, 3)
+    hi = lo + rng.uniform(0.5, 2, 3)
+
+    def distance(t: float) -> float:
+        point = a + t * (b - a)
+        return float(np.linalg.norm(point - np.clip(point, lo, hi)))
+
+    found = minimize_scalar(distance, bounds=(0.0, 1.0), method="bounded", options={"xatol": 1e-10})
+    reference = min(found.fun, distance(0.0), distance(1.0))
+    assert segment_box_distance(a, b, lo, hi) == pytest.approx(reference, abs=1e-9)
+    assert segment_box_distance(a, b, lo, hi) <= reference + 1e-12
 
 
 def test_segment_to_segment_by_hand():

@@ -13,8 +13,8 @@ Geometry, in the crane's frame (:mod:`crane_advisor.lift.plan_file`), the crane 
   vertical (radius half the plan diagonal, ``sqrt(l^2 + w^2) / 2``), its top the rigging's
   height below the hook.
 
-Distances: a segment to a box exactly (the distance to a box is convex along a segment:
-golden-section search to 1e-9 m); the load's cylinder to a box exactly (both are products of
+Distances: a segment to a box exactly (the squared distance is convex and piecewise quadratic
+along the segment: :func:`segment_box_distance`); the load's cylinder to a box exactly (both are products of
 a plan shape and a height range, so the distance is ``hypot(plan gap, height gap)`` with the
 plan gap ``max(0, d(centre, rectangle) - radius)``); segments to a power line's span exactly
 (closest points of two segments); the load's cylinder to a span as its axis's distance less
@@ -47,9 +47,6 @@ FT = 0.3048
 OSHA_TABLE_A: tuple[tuple[float, float], ...] = (
     (50e3, 10 * FT), (200e3, 15 * FT), (350e3, 20 * FT), (500e3, 25 * FT), (750e3, 35 * FT), (1000e3, 45 * FT),
 )
-
-_GOLDEN = (math.sqrt(5) - 1) / 2
-
 
 @dataclass(frozen=True)
 class LoadShape:
@@ -140,7 +137,14 @@ def _point_box(points: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray
 
 
 def segment_box_distance(a: np.ndarray, b: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> float:
-    """The distance from the segment ``a``-``b`` to the box ``[lo, hi]``, m (0 when they meet).
+    """The distance from the segment ``a``-``b`` to the box ``[lo, hi]``, m (0 when they meet):
+    exact.
+
+    Along the segment ``x(t) = a + t (b - a)``, ``0 <= t <= 1``, the squared distance to the
+    box is ``sum_i (x_i - clip(x_i, lo_i, hi_i))^2``: convex and piecewise quadratic, its
+    half-derivative ``sum_i (b - a)_i (x_i - clip(x_i, lo_i, hi_i))`` continuous, rising and
+    linear between the knots where a coordinate crosses a face's plane. The nearest point is
+    where that derivative crosses zero, found between the knots and solved there exactly.
 
     Parameters
     ----------
@@ -158,17 +162,23 @@ def segment_box_distance(a: np.ndarray, b: np.ndarray, lo: np.ndarray, hi: np.nd
     >>> o = np.zeros(3)
     >>> segment_box_distance(np.array([-1.0, 0, 3]), np.array([1.0, 0, 3]), o - 1, o + 1)
     2.0
+    >>> round(segment_box_distance(np.array([3.0, 0, 3]), np.array([0.0, 3, 3]), o - 1, o + 1) ** 2, 12)
+    4.5
     """
-    left, right = 0.0, 1.0
-    while right - left > 1e-12:
-        t1, t2 = right - _GOLDEN * (right - left), left + _GOLDEN * (right - left)
-        d1, d2 = _point_box(np.array([a + t1 * (b - a), a + t2 * (b - a)]), lo, hi)
-        if d1 <= d2:
-            right = t2
-        else:
-            left = t1
-    ends = _point_box(np.array([a, b, a + (left + right) / 2 * (b - a)]), lo, hi)
-    return float(ends.min())
+    step = b - a
+    with np.errstate(divide="ignore", invalid="ignore"):
+        knots = np.concatenate(((lo - a) / step, (hi - a) / step))
+    ts = np.unique(np.concatenate(((0.0, 1.0), knots[(knots > 0.0) & (knots < 1.0)])))
+    points = a + ts[:, None] * step
+    slope = ((points - np.clip(points, lo, hi)) * step).sum(axis=1)
+    k = int(np.searchsorted(slope, 0.0))
+    if k == 0:
+        t = 0.0
+    elif k == len(ts):
+        t = 1.0
+    else:
+        t = ts[k - 1] - slope[k - 1] * (ts[k] - ts[k - 1]) / (slope[k] - slope[k - 1])
+    return float(_point_box(a + t * step, lo, hi))
 
 
 def segment_segment_distance(p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.ndarray) -> float:
