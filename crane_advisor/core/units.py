@@ -17,7 +17,11 @@ may well mean 0.1 rev/s (36 deg/s, not 5.7): a quantity that should carry an ang
 refused, not guessed (:data:`AMBIGUOUS_UNITS`): ``ton`` is 2,000 lb in the US, 2,240 lb in
 the UK and 1,000 kg elsewhere, so ``"5 ton"`` must be written ``"5 t"`` (or ``tonne``),
 ``"5 short_ton"`` or ``"5 long_ton"``. The pint registry is built on first use (it
-costs about 0.4 s, 0.08 s from its cache), so commands given bare numbers never pay for it.
+costs about 0.4 s, 0.08 s from its cache), so commands given bare numbers never pay for it;
+and the size pint gives a unit expression in a field's unit (a factor: pint converts a
+multiplicative unit by that one product) is kept in the user's cache (``units.json``, for
+this copy of pint and of this module), so a later run given the same units does not import
+pint at all (0.3 s).
 
 >>> round(to_unit("39 ft", "m"), 6)
 11.8872
@@ -45,12 +49,17 @@ crane_advisor.core.errors.InputError: --load: '5 ton' is ambiguous: a ton is 2,0
 
 from __future__ import annotations
 
+import hashlib
+import importlib.util
+import json
 import math
 import re
 from functools import cache
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from crane_advisor.core.errors import InputError
+from crane_advisor.core.files import write_atomic
 from crane_advisor.core.user_cache import default_cache_dir
 
 if TYPE_CHECKING:
@@ -384,6 +393,18 @@ def _parse_text(text: str, unit: str) -> float:
     number, factors = parse_quantity(text)
     if not factors:
         return number  # a bare number written as text is in the field's unit: no pint
+    key = f"{' '.join(f'{name}^{power}' for name, power in factors)} -> {unit}"
+    saved = _saved_factors()
+    factor = saved.get(key)
+    if factor is None:
+        factor = _pint_factor(text, factors, unit)
+        saved[key] = factor
+        _save_factors(saved)
+    return number * factor  # pint's own conversion of a multiplicative unit, bit for bit
+
+
+def _pint_factor(text: str, factors: list[tuple[str, int]], unit: str) -> float:
+    """The size of one of ``factors`` in ``unit`` by pint, or InputError (``text`` names the input)."""
     import pint
 
     ureg: Any = registry()
@@ -396,7 +417,7 @@ def _parse_text(text: str, unit: str) -> float:
             raise InputError(f"cannot read {text!r} as a quantity with a unit: unknown unit {name!r}") from None
     target: Any = ureg.Unit(unit)
     try:
-        value = float(ureg.Quantity(number, source).to(target).magnitude)
+        value = float(ureg.Quantity(1.0, source).to(target).magnitude)
     except pint.DimensionalityError:
         raise InputError(
             f"{text!r} has the wrong dimension: expected a quantity convertible to {unit} ({target.dimensionality})"
@@ -415,3 +436,54 @@ def _parse_text(text: str, unit: str) -> float:
             f" revolutions{example}; use {use}"
         )
     return value
+
+
+def _factors_file() -> Path | None:
+    """Where the factors are kept (``units.json`` in the user's cache folder), or None."""
+    folder = default_cache_dir()
+    return None if folder.parts[:1] == ("~",) else folder / "units.json"
+
+
+@cache
+def _factors_key() -> str:
+    """What the kept factors hold for: pint's installed copy (its path, time and size) and this
+    module's text (its refusals)."""
+    spec = importlib.util.find_spec("pint")
+    origin = Path(spec.origin if spec is not None and spec.origin else "pint")
+    installed = origin.stat() if origin.exists() else None
+    own = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
+    return f"{origin}:{installed and installed.st_mtime_ns}:{installed and installed.st_size}:{own}"
+
+
+def _factors_digest(key: str, factors: dict[str, float]) -> str:
+    return hashlib.sha256(json.dumps([key, factors], sort_keys=True).encode()).hexdigest()
+
+
+@cache
+def _saved_factors() -> dict[str, float]:
+    """The factors pint gave earlier, by quantity key: from :func:`_factors_file` when its key
+    and digest hold (anything else read as none kept), in this process after that."""
+    path = _factors_file()
+    if path is None:
+        return {}
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        key, factors = _factors_key(), data["factors"]
+        if data["key"] == key and data["digest"] == _factors_digest(key, factors):
+            return {str(k): float(v) for k, v in factors.items()}
+    except (OSError, ValueError, TypeError, KeyError, AttributeError):  # none kept, or not readable
+        pass
+    return {}
+
+
+def _save_factors(factors: dict[str, float]) -> None:
+    """Keep ``factors`` for the next run (atomically); a folder that cannot be written keeps none."""
+    path = _factors_file()
+    if path is None:
+        return
+    key = _factors_key()
+    text = json.dumps({"key": key, "digest": _factors_digest(key, factors), "factors": factors}, sort_keys=True)
+    try:
+        write_atomic(path, text)
+    except OSError:
+        pass
