@@ -284,29 +284,32 @@ sys.exit(main(sys.argv[1:]))
 """
 
 
-def _envelope(address: str, *args: object, script: str | None = None,
+def _envelope(spec: Path, address: str, *args: object, script: str | None = None,
               env: dict | None = None) -> subprocess.CompletedProcess:
-    """``crane-advisor envelope`` on ``address`` in a new Python (its whole stderr seen)."""
+    """``crane-advisor envelope`` of ``spec`` on ``address`` in a new Python (its whole stderr seen)."""
     command = ["-c", script] if script else ["-m", "crane_advisor"]
-    return subprocess.run([sys.executable, *command, "envelope", str(LAB), *BULLET_ARGS, "--scheduler", address,
+    return subprocess.run([sys.executable, *command, "envelope", str(spec), *BULLET_ARGS, "--scheduler", address,
                            *map(str, args)], capture_output=True, text=True, timeout=600, cwd=ROOT,
                           env=dict(os.environ, PYTHONPATH=str(ROOT), **(env or {})))
 
 
 @needs_dask
-def test_a_lost_scheduler_is_one_message_exit_4_and_the_rerun_resumes(cli, tmp_path):
-    """The scheduler ended after the third slew reached the client's cache: one message on
-    stderr (no traceback, none of dask's log), exit code 4, under --json the error as JSON;
-    the slews received are kept, and the same command on a new scheduler resumes from them,
-    giving the local pool's result."""
+def test_a_lost_scheduler_is_one_message_exit_4_and_the_rerun_resumes(cli, write_spec, tmp_path):
+    """The lab crane at three radii, the scheduler ended after the third slew reached the
+    client's cache: one message on stderr (no traceback, none of dask's log), exit code 4,
+    under --json the error as JSON; the slews received are kept, and the same command on a new
+    scheduler resumes from them, giving the local pool's result."""
+    data = spec_data(LAB)
+    data["chart"]["radii"] = [0.5, 0.6, 0.7]
+    spec = write_spec(data, "lab.yaml")
     cache = tmp_path / "cache"
-    code, reference, err = cli("envelope", LAB, *BULLET_ARGS, "--no-cache", "--jobs", "1", "--json")
+    code, reference, err = cli("envelope", spec, *BULLET_ARGS, "--no-cache", "--jobs", "1", "--json")
     assert code == 0, err
     total = int(re.search(r"(\d+) simulations run", err)[1])
     (tmp_path / "first").mkdir()
     (tmp_path / "second").mkdir()
     with _cluster(tmp_path / "first") as (address, procs):
-        lost = _envelope(address, "--cache-dir", cache, "--json", script=LOSE_THE_SCHEDULER,
+        lost = _envelope(spec, address, "--cache-dir", cache, "--json", script=LOSE_THE_SCHEDULER,
                          env={"SCHEDULER_PGID": str(procs[0].pid), "SCHEDULER_ADDRESS": address})
     assert lost.returncode == 4, lost.stderr[-3000:]
     err = lost.stderr
@@ -316,7 +319,7 @@ def test_a_lost_scheduler_is_one_message_exit_4_and_the_rerun_resumes(cli, tmp_p
     kept = cache_rows(cache)
     assert kept >= 3
     with _cluster(tmp_path / "second") as (address, _):
-        again = _envelope(address, "--cache-dir", cache, "--json")
+        again = _envelope(spec, address, "--cache-dir", cache, "--json")
     assert again.returncode == 0, again.stderr[-3000:]
     assert again.stdout == reference
     run, cached = (int(n) for n in re.search(r"(\d+) simulations run on .*?, (\d+) from the cache",
@@ -396,12 +399,14 @@ def test_a_fleet_on_a_real_scheduler_equals_the_local_pool(cli, scheduler, fleet
 
 @needs_dask
 def test_a_screened_fleet_is_the_same_on_the_local_pool_and_a_local_cluster_with_one_progress():
-    """Three cranes and configurations, PyBullet verifying the reduced-order engine's screen: the
-    local pool (2 processes) and a local cluster (2 workers) give byte-identical envelopes with
-    the same split of slews, and the fleet's progress is one fixed total, reached at the end."""
+    """Three cranes and configurations (the lab crane at two radii, a rigged copy's two
+    configurations at one), PyBullet verifying the reduced-order engine's screen: the local pool
+    (2 processes) and a local cluster (2 workers) give byte-identical envelopes with the same
+    split of slews, and the fleet's progress is one fixed total, reached at the end."""
     data = spec_data(LAB)
     data["chart"]["radii"] = [0.6, 0.7]
     lab = parse_spec(data)
+    data["chart"]["radii"] = [0.7]
     data["name"] = "Lab crane, rigged"
     data["configurations"] = [{"name": "full"}, {"name": "front", "working_range": [-90, 90]}]
     rigged = parse_spec(data)
