@@ -17,6 +17,7 @@ BENCHMARKS = [
     ("bench_dask.py", []),  # skipped without the optional extra crane-advisor[dask]
     ("bench_full_envelope.py", ["--compare"]),  # about 10 min: the AT-60's whole envelope, twice
     ("bench_screening.py", []),  # 30+ min: three whole envelopes screened and reference-only, and the lab lift
+    ("bench_fleet.py", []),  # 30+ min: every shipped spec and configuration screened, local pool and dask
 ]
 
 
