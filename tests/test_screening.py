@@ -215,3 +215,26 @@ def test_a_verdict_that_differs_away_from_the_threshold_is_a_miss_even_with_equa
     settings = EnvelopeSettings()
     assert contradicts(slew(0.5, 90.0), slew(0.5, 110.0), within, settings, 0.0)
     assert not contradicts(slew(0.5, 90.0), slew(0.52, 95.0), within, settings, 0.0)
+
+
+def test_a_side_load_flip_at_the_margins_threshold_is_a_miss():
+    """With a reserve (threshold 0.27) and a 100 N side-load limit: the screen 0.32 and 94 N, the
+    reference 0.31 and 101 N. The margins lie within the tolerance of the threshold, but the side
+    load decides the flip: a miss. The same margins with both side loads under the limit and a
+    margin verdict that flips: none (the margins' own); the screen 60 N against the reference's
+    89 N, both safe: a miss all the same, the screen 29 N below where the verification allowed
+    10 N (a trusted speed's 60 N might have been the reference's 89 N + 11 N, over the limit)."""
+    from crane_advisor.envelope.screening import contradicts
+
+    def slew(margin, side):
+        return record(margin).model_copy(update={"peak_side_load_n": side})
+
+    def safe(r):
+        return r.min_stability_margin > 0.27 and r.peak_side_load_n <= 100.0
+
+    settings = EnvelopeSettings(reserve=0.25)
+    assert contradicts(slew(0.32, 94.0), slew(0.31, 101.0), safe, settings, 0.27, 100.0)
+    assert not contradicts(slew(0.28, 94.0), slew(0.26, 96.0), safe, settings, 0.27, 100.0)
+    assert contradicts(slew(0.6, 60.0), slew(0.6, 89.0), safe, settings, 0.27, 100.0)
+    assert not contradicts(slew(0.6, 60.0), slew(0.6, 69.0), safe, settings, 0.27, 100.0)
+    assert not contradicts(slew(0.6, 60.0), slew(0.6, 89.0), safe, settings, 0.27, None)  # no limit kept

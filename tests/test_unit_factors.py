@@ -103,6 +103,22 @@ def test_a_file_that_does_not_hold_is_none_kept(cache_home, spoil):
     assert written["digest"] == units._factors_digest(written["key"], written["factors"])
 
 
+def test_without_files_to_key_on_no_factor_is_kept(cache_home, monkeypatch):
+    """Where pint's files cannot be read (a frozen build) the units are read by pint each time
+    and nothing is written; a file of more factors than are kept is not read."""
+    with monkeypatch.context() as patched:
+        patched.setattr(units, "_factors_key", lambda: None)
+        assert units.to_unit("39 ft", "m") == 39 * 0.30479999999999996
+    assert not cache_home.exists()
+    units._saved_factors.cache_clear()
+    assert units.to_unit("39 ft", "m") == 39 * 0.30479999999999996  # kept now
+    units._saved_factors.cache_clear()
+    assert units._saved_factors() == {"ft^1 -> m": 0.30479999999999996}
+    cache_home.write_text(cache_home.read_text() + " " * units._MAX_KEPT_BYTES)
+    units._saved_factors.cache_clear()
+    assert units._saved_factors() == {}
+
+
 def test_no_home_keeps_no_factors(monkeypatch, tmp_path):
     """Without a usable cache folder (no home at all) the units are read by pint each run and
     no file named ``~`` is made."""

@@ -438,6 +438,12 @@ def _pint_factor(text: str, factors: list[tuple[str, int]], unit: str) -> float:
     return value
 
 
+#: The most unit factors kept, and the largest file of them read, bytes: a program reading
+#: thousands of distinct unit expressions keeps the first ones.
+_MAX_KEPT = 1000
+_MAX_KEPT_BYTES = 1_000_000
+
+
 def _factors_file() -> Path | None:
     """Where the factors are kept (``units.json`` in the user's cache folder), or None."""
     folder = default_cache_dir()
@@ -445,14 +451,19 @@ def _factors_file() -> Path | None:
 
 
 @cache
-def _factors_key() -> str:
-    """What the kept factors hold for: pint's installed copy (its path, time and size) and this
-    module's text (its refusals)."""
-    spec = importlib.util.find_spec("pint")
-    origin = Path(spec.origin if spec is not None and spec.origin else "pint")
-    installed = origin.stat() if origin.exists() else None
-    own = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
-    return f"{origin}:{installed and installed.st_mtime_ns}:{installed and installed.st_size}:{own}"
+def _factors_key() -> str | None:
+    """What the kept factors hold for: pint's installed copy (its path, time and size, and the
+    SHA-256 of its definition files) and this module's text (its refusals); None where there are no
+    such files to read (a frozen build): then no factor is kept."""
+    try:
+        spec = importlib.util.find_spec("pint")
+        origin = Path(spec.origin)  # type: ignore[union-attr, arg-type]
+        installed = origin.stat()
+        definitions = hashlib.sha256(b"".join(f.read_bytes() for f in sorted(origin.parent.glob("*.txt"))))
+        own = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
+    except (OSError, ImportError, AttributeError, TypeError, ValueError):
+        return None
+    return f"{origin}:{installed.st_mtime_ns}:{installed.st_size}:{definitions.hexdigest()}:{own}"
 
 
 def _factors_digest(key: str, factors: dict[str, float]) -> str:
@@ -463,12 +474,14 @@ def _factors_digest(key: str, factors: dict[str, float]) -> str:
 def _saved_factors() -> dict[str, float]:
     """The factors pint gave earlier, by quantity key: from :func:`_factors_file` when its key
     and digest hold (anything else read as none kept), in this process after that."""
-    path = _factors_file()
-    if path is None:
+    path, key = _factors_file(), _factors_key()
+    if path is None or key is None:
         return {}
     try:
+        if path.stat().st_size > _MAX_KEPT_BYTES:
+            return {}
         data = json.loads(path.read_text(encoding="utf-8"))
-        key, factors = _factors_key(), data["factors"]
+        factors = data["factors"]
         if data["key"] == key and data["digest"] == _factors_digest(key, factors):
             return {str(k): float(v) for k, v in factors.items()}
     except (OSError, ValueError, TypeError, KeyError, AttributeError):  # none kept, or not readable
@@ -478,10 +491,9 @@ def _saved_factors() -> dict[str, float]:
 
 def _save_factors(factors: dict[str, float]) -> None:
     """Keep ``factors`` for the next run (atomically); a folder that cannot be written keeps none."""
-    path = _factors_file()
-    if path is None:
+    path, key = _factors_file(), _factors_key()
+    if path is None or key is None or len(factors) > _MAX_KEPT:
         return
-    key = _factors_key()
     text = json.dumps({"key": key, "digest": _factors_digest(key, factors), "factors": factors}, sort_keys=True)
     try:
         write_atomic(path, text)

@@ -18,26 +18,31 @@ engine, whole slews) up to its first failure, then:
   verdict (safe). The bisection is the reference engine's alone, and so is every slew whose
   numbers are reported (the failure map, the slew at the speed found, the failure above it).
 * **A screen miss**: a verified slew whose least margin differs from the screen's by more than
-  ``screen_tolerance`` (:data:`~.settings.SCREEN_TOLERANCE`, either way), or whose verdict
-  differs from the screen's, except at the threshold: where both margins lie within the
-  tolerance of it and both outcomes are the margin's (ok, reserve lost, lifted, tipped), the
-  verdicts may differ as the margins do (:func:`contradicts`). A verified slew that ended early has its
-  margin as a lower bound (:mod:`crane_advisor.dynamics.rest_bound`): when that bound is more
-  than the tolerance below the screen's margin, the slew is simulated again to its end and its
-  own margin compared (on the lab crane's 0.9144 m boom, 3 of 14 scans had such a bound, 0.17
-  to 0.21 against the screen's 0.32 to 0.35, the whole slews' within 0.02 of it). The cell's
-  scan is then run by the reference engine alone, its verified slews reused.
+  ``screen_tolerance`` (:data:`~.settings.SCREEN_TOLERANCE`, either way); with a side-load
+  limit, whose peak side load is above the screen's by more than the limit's share the
+  verification leaves (``1 - SCREEN_SIDE_LOAD_FRACTION``); or whose verdict differs from the
+  screen's, except at the threshold: where both margins lie within the tolerance of it, both
+  outcomes are the margin's (ok, reserve lost, lifted, tipped) and both side loads on the same
+  side of the limit, the verdicts may differ as the margins do (:func:`contradicts`). A
+  verified slew that ended early has its margin as a lower bound
+  (:mod:`crane_advisor.dynamics.rest_bound`): when that bound is more than the tolerance below
+  the screen's margin, the slew is simulated again to its end and its own margin compared (on
+  the lab crane's 0.9144 m boom, 3 of 14 scans had such a bound, 0.17 to 0.21 against the
+  screen's 0.32 to 0.35, the whole slews' within 0.02 of it). The cell's scan is then run by
+  the reference engine alone, its verified slews reused.
 
-The error model is this one stated bound: the screen's margin is taken to be at most
-``screen_margin`` above the reference engine's at any speed of the cell, and a cell whose
-verified slews show more than ``screen_tolerance`` (below it) falls back. The scan itself
-runs on the reference engine's verdicts at every speed but the trusted ones, so it stops at
-the same first failure as the reference-only walk would, and bisects alike, provided every
-trusted speed is safe in the reference engine too (the bound): a speed above the screen's
-first failure, where the reference is safe and walks on, or in the fine band below the first
-failure, was never screened and is the reference's. From there the scan is the reference-only scan's, slew for
-slew. The rows are then identical to a reference-only run's (tests/test_screening.py on
-the lab crane, benchmarks/bench_screening.py on whole envelopes). No brackets are narrowed.
+The error model is two stated bounds: the screen's margin is taken to be at most
+``screen_margin`` above the reference engine's at any speed of the cell, and its peak side
+load at most ``1 - SCREEN_SIDE_LOAD_FRACTION`` of the limit below the reference's; a cell
+whose verified slews show more than ``screen_tolerance`` of margin, or more than that share of
+side load, falls back. The scan itself runs on the reference engine's verdicts at every speed
+but the trusted ones, so it stops at the same first failure as the reference-only walk would,
+and bisects alike, provided every trusted speed is safe in the reference engine too (the
+bound): a speed above the screen's first failure, where the reference is safe and walks on, or
+in the fine band below the first failure, was never screened and is the reference's. From
+there the scan is the reference-only scan's, slew for slew. The rows are then identical to a
+reference-only run's (tests/test_screening.py on the lab crane, benchmarks/bench_screening.py
+on whole envelopes). No brackets are narrowed.
 """
 
 from __future__ import annotations
@@ -138,12 +143,15 @@ def verified_speeds(walk: Sequence[float], screened: dict[float, S], safe: Calla
 
 
 def contradicts(screen: S, reference: S, safe: Callable[[S], bool], settings: EnvelopeSettings,
-                threshold: float) -> bool:
+                threshold: float, side_limit_n: float | None = None) -> bool:
     """Whether a verified slew contradicts the screen: a least stability margin off by more than
-    ``settings.screen_tolerance`` either way, or another verdict, except where the two margins
-    both lie within that tolerance of ``threshold`` and both outcomes are the margin's own
-    (ok, reserve lost, lifted, tipped): there the verdicts may differ as the margins do, within
-    the error model, and the reference's verdict is the one the scan uses.
+    ``settings.screen_tolerance`` either way; with a side-load limit, a peak side load above the
+    screen's by more than the share of the limit the verification leaves
+    (``1 - SCREEN_SIDE_LOAD_FRACTION``); or another verdict, except where the two margins both lie
+    within the tolerance of ``threshold``, both outcomes are the margin's own (ok, reserve lost,
+    lifted, tipped) and both side loads on the same side of the limit: there the verdicts may
+    differ as the margins do, within the error model, and the reference's verdict is the one the
+    scan uses.
 
     Parameters
     ----------
@@ -155,6 +163,8 @@ def contradicts(screen: S, reference: S, safe: Callable[[S], bool], settings: En
         The screen's tolerance.
     threshold : float
         The margin at which ``safe`` fails.
+    side_limit_n : float or None
+        The boom's side-load limit ``safe`` keeps to, N (None: none).
 
     Returns
     -------
@@ -177,11 +187,17 @@ def contradicts(screen: S, reference: S, safe: Callable[[S], bool], settings: En
     """
     if abs(screen.min_stability_margin - reference.min_stability_margin) > settings.screen_tolerance:
         return True
+    if side_limit_n is not None and (reference.peak_side_load_n - screen.peak_side_load_n
+                                     > (1.0 - SCREEN_SIDE_LOAD_FRACTION) * side_limit_n):
+        return True
     if safe(screen) == safe(reference):
         return False
     tolerance = settings.screen_tolerance
     at_threshold = all(abs(s.min_stability_margin - threshold) <= tolerance for s in (screen, reference))
-    return not (at_threshold and screen.outcome in MARGIN_OUTCOMES and reference.outcome in MARGIN_OUTCOMES)
+    same_side = side_limit_n is None or ((screen.peak_side_load_n <= side_limit_n)
+                                         == (reference.peak_side_load_n <= side_limit_n))
+    return not (at_threshold and same_side and screen.outcome in MARGIN_OUTCOMES
+                and reference.outcome in MARGIN_OUTCOMES)
 
 
 def screened_scan(walk: Sequence[float], screen: Callable[[float], S], reference: Callable[[float], S],
@@ -232,7 +248,7 @@ def screened_scan(walk: Sequence[float], screen: Callable[[float], S], reference
         if (record.decided_at_s is not None
                 and screened[speed].min_stability_margin - record.min_stability_margin > settings.screen_tolerance):
             record = whole(speed)  # its margin a bound below the screen's: the whole slew's decides
-        if contradicts(screened[speed], record, safe, settings, level):
+        if contradicts(screened[speed], record, safe, settings, level, side_limit_n):
             return None
     trusted = {speed: screened[speed] for speed in screened if speed not in verified}
 
