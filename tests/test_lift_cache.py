@@ -202,3 +202,35 @@ def test_a_lift_file_rerun_with_other_job_text_rates_no_cell_and_simulates_nothi
     from pypdf import PdfReader
 
     assert "Roof beam B5 onto grid line D" in PdfReader(tmp_path / "plan.pdf").pages[0].extract_text()
+
+
+def test_the_cache_options_of_lift(cli, tmp_path, monkeypatch):
+    """``--cache-dir DIR`` keeps the lift's slews and cells there (a rerun from DIR opens no
+    simulator), ``--no-cache`` keeps nothing (the default cache folder stays empty, and the run
+    simulates again with the same answer), and no output may be written over a cache file."""
+    home = tmp_path / "home"
+    monkeypatch.setenv("XDG_CACHE_HOME", str(home))
+    folder = tmp_path / "kept"
+    args = ["lift", LAB, "--boom-length", "0.9144", "--radius", "0.7", "--load", "0.45", "--engine", "pendulum",
+            "--json"]
+    code, first, err = cli(*args, "--cache-dir", folder)
+    assert code == 0, err
+    assert sorted(p.name for p in folder.iterdir() if p.suffix == ".sqlite") == ["simulations.sqlite"]
+    assert not home.exists()
+
+    def not_again(*args, **kwargs):
+        raise AssertionError("opened a simulator")
+
+    with monkeypatch.context() as patched:
+        patched.setattr("crane_advisor.lift.check.open_simulator", not_again)
+        code, again, err = cli(*args, "--cache-dir", folder)
+        assert code == 0, err
+        with pytest.raises(AssertionError, match="opened a simulator"):  # nothing read: it must simulate
+            cli(*args, "--no-cache")
+    code, uncached, err = cli(*args, "--no-cache")
+    assert code == 0, err
+    assert json.loads(again) == json.loads(first)
+    assert without_counts(json.loads(uncached)) == without_counts(json.loads(first))
+    assert not home.exists()
+    code, _, err = cli(*args, "--cache-dir", folder, "-o", folder / "simulations.sqlite")
+    assert code == 2 and "-o" in err

@@ -26,6 +26,7 @@ from crane_advisor.cli.options import (
     SpecArg,
     UncalibratedOpt,
     UnitsOpt,
+    cache_inputs,
     console,
     err_console,
     load_crane,
@@ -234,11 +235,7 @@ def _inputs(spec_files: list[Path], no_cache: bool, cache_dir: Path | None) -> l
         return list(spec_files)
     from crane_advisor.envelope import default_cache_dir
 
-    folder = cache_dir or default_cache_dir()
-    try:
-        return [*spec_files, *(p for p in folder.iterdir() if p.is_file())]
-    except OSError:  # no cache yet (or unusable: the sweep says so)
-        return list(spec_files)
+    return [*spec_files, *cache_inputs(cache_dir or default_cache_dir())]
 
 
 def _cranes(spec_files: list[Path], config: str | None, all_configs: bool) -> list[tuple[Path, "Crane"]]:

@@ -12,12 +12,15 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from crane_advisor.cli.options import (
+    CacheDirOpt,
     ConfigOpt,
     JsonOpt,
+    NoCacheOpt,
     SlopeOpt,
     SlopeTowardOpt,
     UncalibratedOpt,
     UnitsOpt,
+    cache_inputs,
     console,
     err_console,
     load_crane,
@@ -81,6 +84,8 @@ def lift(
     slope: SlopeOpt = None,
     slope_toward: SlopeTowardOpt = None,
     init: Annotated[Path | None, typer.Option("--init", help="Write a commented lift-file template to PATH (never over a file): for the SPEC given, or the LTM 1050-3.1.", metavar="PATH")] = None,
+    no_cache: NoCacheOpt = False,
+    cache_dir: CacheDirOpt = None,
 ) -> None:
     """Check one planned lift: the gross load against the chart, the pad loads and mat
     pressures over the slew sector, the wind limit for this load, and the highest slew
@@ -110,11 +115,15 @@ def lift(
     if spec_file is None:
         raise InputError("SPEC: give a crane spec (with --boom-length, --radius and --load) or a lift file"
                          " (lift --init PATH writes a template)")
+    from crane_advisor.core.user_cache import default_cache_dir
+
+    cache = None if no_cache else (cache_dir or default_cache_dir())
+    inputs = [spec_file, *cache_inputs(cache)]
     for path, what in ((output, "-o"), (card, "--card")):
         if path is not None:
-            check_output(path, [spec_file], what)
+            check_output(path, inputs, what)
     if drawings is not None:
-        check_output_dir(drawings, [spec_file], "--drawings", (".png", ".svg"))
+        check_output_dir(drawings, inputs, "--drawings", (".png", ".svg"))
     if output is not None and card is not None and output.resolve() == card.resolve():
         raise InputError("--card: must be another file than -o")
     given = {"--boom-length": boom_length, "--radius": radius, "--load": load, "--rigging": rigging, "--rope": rope,
@@ -123,7 +132,7 @@ def lift(
              "--date": date, "--slope": slope, "--slope-toward": slope_toward}
     settings = {"reserve": reserve, "engine": engine, "interpolate": interpolate, "hoist_to_m":
                 optional_quantity(hoist_to, "m", "--hoist-to")}
-    with _cells_kept():  # the model's chart cells from the result cache: a rerun rates no cell again
+    with _cells_kept(cache):  # the model's chart cells from the result cache: a rerun rates no cell again
         when = parse_date(date)  # --date (default today; a lift file's job.date below)
         data = _lift_file_data(spec_file)
         if data is None:
@@ -137,13 +146,13 @@ def lift(
             from_file = file_lift(spec_file, data, given)
             for path, what in ((output, "-o"), (card, "--card")):
                 if path is not None:  # nor the spec the lift file names
-                    check_output(path, [spec_file, from_file.spec_path], what)
+                    check_output(path, [*inputs, from_file.spec_path], what)
             crane = from_file.crane
             plan = from_file.plan
             when = when if date is not None or plan.job.date is None else plan.job.date
             request = _file_request(from_file, uncalibrated=uncalibrated or plan.crane.uncalibrated, **settings)
             load_given = load if load is not None else str(data.get("load", {}).get("weight"))
-        result = replace(_check(crane, request), load_given=load_given)
+        result = replace(_check(crane, request, cache), load_given=load_given)
         checks = lift_checks(result) if from_file is None else from_file.checks
         result = with_plan(result, checks)
         u = UnitSystem(units)
@@ -185,13 +194,13 @@ def lift(
 
 
 @contextmanager
-def _cells_kept() -> Iterator[None]:
-    """Within the block, the model's chart cells are read from and kept in the result cache."""
-    from crane_advisor.core.user_cache import default_cache_dir
+def _cells_kept(cache: Path | None) -> Iterator[None]:
+    """Within the block, the model's chart cells are read from and kept in the result cache at
+    ``cache`` (None: for this run only)."""
     from crane_advisor.envelope.cell_cache import CellCache
     from crane_advisor.statics.rating import cells_kept_in
 
-    store = CellCache(default_cache_dir(), warn=warning)
+    store = CellCache(cache, warn=warning)
     try:
         with cells_kept_in(store):
             yield
@@ -323,11 +332,11 @@ def _wind(text: str | None, option: str) -> float | None:
     return value
 
 
-def _check(crane: "Crane", request: "LiftRequest") -> "Lift":
-    """check_lift with a progress bar on stderr; Ctrl-C exits 130."""
+def _check(crane: "Crane", request: "LiftRequest", cache: Path | None) -> "Lift":
+    """check_lift with a progress bar on stderr, its slews in the result cache at ``cache``
+    (None: none kept); Ctrl-C exits 130."""
     from rich.progress import BarColumn, Progress, TaskProgressColumn, TextColumn, TimeElapsedColumn
 
-    from crane_advisor.envelope.cache import default_cache_dir
     from crane_advisor.lift.check import check_lift
 
     err = err_console()
@@ -338,7 +347,7 @@ def _check(crane: "Crane", request: "LiftRequest") -> "Lift":
         try:
             result = check_lift(crane, request,
                                 progress=lambda done, total: bar.update(task, completed=done, total=total),
-                                cache_dir=default_cache_dir(), warn=warnings.append)
+                                cache_dir=cache, warn=warnings.append)
         except KeyboardInterrupt:
             result = None
     for message in warnings:

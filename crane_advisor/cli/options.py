@@ -47,6 +47,7 @@ __all__ = [
     "SlopeOpt",
     "SlopeTowardOpt",
     "on_slope",
+    "cache_inputs",
 ]
 
 SpecArg = Annotated[
@@ -390,3 +391,13 @@ def check_plot(path: Path, inputs: Iterable[str | os.PathLike[str] | None], what
         names = [f".{f}" for f in FORMATS]
         raise InputError(f"{what}: the plot file must end in {', '.join(names[:-1])} or {names[-1]}, got {path.name!r}")
     return check_output(path, inputs, what)
+
+
+def cache_inputs(folder: Path | None) -> list[Path]:
+    """The files of the result cache in ``folder`` (None: no cache), which no output may overwrite."""
+    if folder is None:
+        return []
+    try:
+        return [p for p in folder.iterdir() if p.is_file()]
+    except OSError:  # no cache yet (or unusable: the run says so)
+        return []
