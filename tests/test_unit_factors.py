@@ -1,7 +1,8 @@
-"""The unit factors kept between runs (crane_advisor.core.units, ``units.json`` in the user's
-cache): a kept factor gives pint's own value bit for bit, a later process reads its units
-without importing pint, and a file that does not hold (edited, another pint, another version of
-the module, unreadable) is read as none kept, never as a factor."""
+"""The unit factors kept between runs (crane_advisor.core.unit_factors, ``units.json`` in the
+user's cache, as crane_advisor.core.units uses them): a kept factor gives pint's own value bit
+for bit, a later process reads its units without importing pint, and a file that does not hold
+(edited, another pint, another version of the module, unreadable) is read as none kept, never
+as a factor."""
 
 from __future__ import annotations
 
@@ -9,10 +10,11 @@ import json
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
-from crane_advisor.core import units
+from crane_advisor.core import unit_factors, units
 from crane_advisor.core.errors import InputError
 
 #: Quantities as specs and lift files write them, with the unit each field wants.
@@ -25,9 +27,9 @@ QUANTITIES = [("39 ft", "m"), ("12.5 t", "kg"), ("2600 kN*m", "N*m"), ("1.1 rpm"
 def cache_home(tmp_path, monkeypatch):
     """An empty user cache, and the module's in-process memo of the kept factors forgotten."""
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
-    units._saved_factors.cache_clear()
+    unit_factors.saved_factors.cache_clear()
     yield tmp_path / "crane-advisor" / "units.json"
-    units._saved_factors.cache_clear()
+    unit_factors.saved_factors.cache_clear()
 
 
 def _pint_value(text: str, unit: str) -> float:
@@ -48,7 +50,7 @@ def test_kept_factors_give_pints_values_bit_for_bit(cache_home):
     assert cache_home.exists()
     kept = json.loads(cache_home.read_text())["factors"]
     assert len(kept) == len(QUANTITIES)
-    units._saved_factors.cache_clear()
+    unit_factors.saved_factors.cache_clear()
     again = [units.to_unit(text, unit) for text, unit in QUANTITIES]
     assert first == again == [_pint_value(text, unit) for text, unit in QUANTITIES]
     assert again[0] == 39 * 0.30479999999999996 and again[1] == 12500.0
@@ -71,7 +73,7 @@ def test_refusals_are_never_kept(cache_home):
     """An ambiguous ton, a wrong dimension and an angle-less angular speed are refused each time
     they are read, and nothing is written for them."""
     for _ in range(2):
-        units._saved_factors.cache_clear()
+        unit_factors.saved_factors.cache_clear()
         for text, unit, message in [("5 ton", "kg", "ambiguous"), ("3 m", "kg", "wrong dimension"),
                                     ("0.1 Hz", "deg/s", "ambiguous as an angular speed")]:
             with pytest.raises(InputError, match=message):
@@ -90,44 +92,44 @@ def test_a_file_that_does_not_hold_is_none_kept(cache_home, spoil):
         data["factors"]["ft^1 -> m"] = 0.3
     elif spoil == "another pint":
         data["key"] = "/elsewhere/pint/__init__.py:1:2:" + data["key"].rsplit(":", 1)[1]
-        data["digest"] = units._factors_digest(data["key"], data["factors"])
+        data["digest"] = unit_factors._factors_digest(data["key"], data["factors"])
     elif spoil == "no digest":
         del data["digest"]
     elif spoil == "factors a list":
         data["factors"] = [0.3]
     cache_home.write_text("{not json" if spoil == "not json" else json.dumps(data))
-    units._saved_factors.cache_clear()
+    unit_factors.saved_factors.cache_clear()
     assert units.to_unit("39 ft", "m") == 39 * 0.30479999999999996
     written = json.loads(cache_home.read_text())
     assert written["factors"] == {"ft^1 -> m": 0.30479999999999996}
-    assert written["digest"] == units._factors_digest(written["key"], written["factors"])
+    assert written["digest"] == unit_factors._factors_digest(written["key"], written["factors"])
 
 
 def test_without_files_to_key_on_no_factor_is_kept(cache_home, monkeypatch):
     """Where pint's files cannot be read (a frozen build) the units are read by pint each time
     and nothing is written; a file of more factors than are kept is not read."""
     with monkeypatch.context() as patched:
-        patched.setattr(units, "_factors_key", lambda: None)
+        patched.setattr(unit_factors, "_factors_key", lambda: None)
         assert units.to_unit("39 ft", "m") == 39 * 0.30479999999999996
     assert not cache_home.exists()
-    units._saved_factors.cache_clear()
+    unit_factors.saved_factors.cache_clear()
     assert units.to_unit("39 ft", "m") == 39 * 0.30479999999999996  # kept now
-    units._saved_factors.cache_clear()
-    assert units._saved_factors() == {"ft^1 -> m": 0.30479999999999996}
-    cache_home.write_text(cache_home.read_text() + " " * units._MAX_KEPT_BYTES)
-    units._saved_factors.cache_clear()
-    assert units._saved_factors() == {}
+    unit_factors.saved_factors.cache_clear()
+    assert unit_factors.saved_factors() == {"ft^1 -> m": 0.30479999999999996}
+    cache_home.write_text(cache_home.read_text() + " " * unit_factors.MAX_KEPT_BYTES)
+    unit_factors.saved_factors.cache_clear()
+    assert unit_factors.saved_factors() == {}
 
 
 def test_no_home_keeps_no_factors(monkeypatch, tmp_path):
     """Without a usable cache folder (no home at all) the units are read by pint each run and
     no file named ``~`` is made."""
     monkeypatch.delenv("XDG_CACHE_HOME", raising=False)
-    monkeypatch.setattr(units, "default_cache_dir", lambda: units.Path("~") / ".cache" / "crane-advisor")
+    monkeypatch.setattr(unit_factors, "default_cache_dir", lambda: Path("~") / ".cache" / "crane-advisor")
     monkeypatch.chdir(tmp_path)
-    units._saved_factors.cache_clear()
+    unit_factors.saved_factors.cache_clear()
     try:
         assert units.to_unit("2 ft", "m") == 2 * 0.30479999999999996
     finally:
-        units._saved_factors.cache_clear()
+        unit_factors.saved_factors.cache_clear()
     assert list(tmp_path.iterdir()) == []

@@ -26,6 +26,7 @@ from crane_advisor.cli.options import (
     SpecArg,
     UncalibratedOpt,
     UnitsOpt,
+    cache_folder,
     cache_inputs,
     console,
     err_console,
@@ -231,11 +232,7 @@ def _check_scheduler(scheduler: str | None, jobs: int | None) -> None:
 
 def _inputs(spec_files: list[Path], no_cache: bool, cache_dir: Path | None) -> list[Path]:
     """What an output must not overwrite: the specs and the files of the result cache."""
-    if no_cache:
-        return list(spec_files)
-    from crane_advisor.envelope import default_cache_dir
-
-    return [*spec_files, *cache_inputs(cache_dir or default_cache_dir())]
+    return [*spec_files, *cache_inputs(cache_folder(no_cache, cache_dir))]
 
 
 def _cranes(spec_files: list[Path], config: str | None, all_configs: bool) -> list[tuple[Path, "Crane"]]:
@@ -297,9 +294,9 @@ def _run_envelopes(sweeps: list[tuple["Crane", "EnvelopeSettings"]], jobs: int |
         TimeRemainingColumn,
     )
 
-    from crane_advisor.envelope import compute_envelope, compute_envelopes, default_cache_dir
+    from crane_advisor.envelope import compute_envelope, compute_envelopes
 
-    cache = None if no_cache else (cache_dir or default_cache_dir())
+    cache = cache_folder(no_cache, cache_dir)
     err = err_console()
     warnings: list[str] = []  # cache problems, said once the progress bar is gone
     with Progress(TextColumn("sweep"), BarColumn(), TaskProgressColumn(), TimeElapsedColumn(),

@@ -20,6 +20,7 @@ from crane_advisor.cli.options import (
     SlopeTowardOpt,
     UncalibratedOpt,
     UnitsOpt,
+    cache_folder,
     cache_inputs,
     console,
     err_console,
@@ -115,9 +116,7 @@ def lift(
     if spec_file is None:
         raise InputError("SPEC: give a crane spec (with --boom-length, --radius and --load) or a lift file"
                          " (lift --init PATH writes a template)")
-    from crane_advisor.core.user_cache import default_cache_dir
-
-    cache = None if no_cache else (cache_dir or default_cache_dir())
+    cache = cache_folder(no_cache, cache_dir)
     inputs = [spec_file, *cache_inputs(cache)]
     for path, what in ((output, "-o"), (card, "--card")):
         if path is not None:
@@ -195,8 +194,7 @@ def lift(
 
 @contextmanager
 def _cells_kept(cache: Path | None) -> Iterator[None]:
-    """Within the block, the model's chart cells are read from and kept in the result cache at
-    ``cache`` (None: for this run only)."""
+    """Within the block, the model's chart cells come from and go to the cache at ``cache``."""
     from crane_advisor.envelope.cell_cache import CellCache
     from crane_advisor.statics.rating import cells_kept_in
 

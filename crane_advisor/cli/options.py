@@ -47,6 +47,7 @@ __all__ = [
     "SlopeOpt",
     "SlopeTowardOpt",
     "on_slope",
+    "cache_folder",
     "cache_inputs",
 ]
 
@@ -393,8 +394,37 @@ def check_plot(path: Path, inputs: Iterable[str | os.PathLike[str] | None], what
     return check_output(path, inputs, what)
 
 
+def cache_folder(no_cache: bool, cache_dir: Path | None) -> Path | None:
+    """The result cache's folder of ``--no-cache`` and ``--cache-dir``: None for no cache.
+
+    Parameters
+    ----------
+    no_cache : bool
+        ``--no-cache``.
+    cache_dir : Path or None
+        ``--cache-dir`` (None: the user's cache folder).
+
+    Returns
+    -------
+    Path or None
+    """
+    from crane_advisor.core.user_cache import default_cache_dir
+
+    return None if no_cache else (cache_dir or default_cache_dir())
+
+
 def cache_inputs(folder: Path | None) -> list[Path]:
-    """The files of the result cache in ``folder`` (None: no cache), which no output may overwrite."""
+    """The files of the result cache in ``folder``, which no output may overwrite.
+
+    Parameters
+    ----------
+    folder : Path or None
+        The cache's folder (None: no cache, no files).
+
+    Returns
+    -------
+    list of Path
+    """
     if folder is None:
         return []
     try:

@@ -19,8 +19,8 @@ the UK and 1,000 kg elsewhere, so ``"5 ton"`` must be written ``"5 t"`` (or ``to
 ``"5 short_ton"`` or ``"5 long_ton"``. The pint registry is built on first use (it
 costs about 0.4 s, 0.08 s from its cache), so commands given bare numbers never pay for it;
 and the size pint gives a unit expression in a field's unit (a factor: pint converts a
-multiplicative unit by that one product) is kept in the user's cache (``units.json``, for
-this copy of pint and of this module), so a later run given the same units does not import
+multiplicative unit by that one product) is kept in the user's cache
+(:mod:`crane_advisor.core.unit_factors`), so a later run given the same units does not import
 pint at all (0.3 s).
 
 >>> round(to_unit("39 ft", "m"), 6)
@@ -49,17 +49,13 @@ crane_advisor.core.errors.InputError: --load: '5 ton' is ambiguous: a ton is 2,0
 
 from __future__ import annotations
 
-import hashlib
-import importlib.util
-import json
 import math
 import re
 from functools import cache
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from crane_advisor.core.errors import InputError
-from crane_advisor.core.files import write_atomic
+from crane_advisor.core.unit_factors import save_factors, saved_factors
 from crane_advisor.core.user_cache import default_cache_dir
 
 if TYPE_CHECKING:
@@ -394,12 +390,12 @@ def _parse_text(text: str, unit: str) -> float:
     if not factors:
         return number  # a bare number written as text is in the field's unit: no pint
     key = f"{' '.join(f'{name}^{power}' for name, power in factors)} -> {unit}"
-    saved = _saved_factors()
+    saved = saved_factors()
     factor = saved.get(key)
     if factor is None:
         factor = _pint_factor(text, factors, unit)
         saved[key] = factor
-        _save_factors(saved)
+        save_factors(saved)
     return number * factor  # pint's own conversion of a multiplicative unit, bit for bit
 
 
@@ -436,66 +432,3 @@ def _pint_factor(text: str, factors: list[tuple[str, int]], unit: str) -> float:
             f" revolutions{example}; use {use}"
         )
     return value
-
-
-#: The most unit factors kept, and the largest file of them read, bytes: a program reading
-#: thousands of distinct unit expressions keeps the first ones.
-_MAX_KEPT = 1000
-_MAX_KEPT_BYTES = 1_000_000
-
-
-def _factors_file() -> Path | None:
-    """Where the factors are kept (``units.json`` in the user's cache folder), or None."""
-    folder = default_cache_dir()
-    return None if folder.parts[:1] == ("~",) else folder / "units.json"
-
-
-@cache
-def _factors_key() -> str | None:
-    """What the kept factors hold for: pint's installed copy (its path, time and size, and the
-    SHA-256 of its definition files) and this module's text (its refusals); None where there are no
-    such files to read (a frozen build): then no factor is kept."""
-    try:
-        spec = importlib.util.find_spec("pint")
-        origin = Path(spec.origin)  # type: ignore[union-attr, arg-type]
-        installed = origin.stat()
-        definitions = hashlib.sha256(b"".join(f.read_bytes() for f in sorted(origin.parent.glob("*.txt"))))
-        own = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
-    except (OSError, ImportError, AttributeError, TypeError, ValueError):
-        return None
-    return f"{origin}:{installed.st_mtime_ns}:{installed.st_size}:{definitions.hexdigest()}:{own}"
-
-
-def _factors_digest(key: str, factors: dict[str, float]) -> str:
-    return hashlib.sha256(json.dumps([key, factors], sort_keys=True).encode()).hexdigest()
-
-
-@cache
-def _saved_factors() -> dict[str, float]:
-    """The factors pint gave earlier, by quantity key: from :func:`_factors_file` when its key
-    and digest hold (anything else read as none kept), in this process after that."""
-    path, key = _factors_file(), _factors_key()
-    if path is None or key is None:
-        return {}
-    try:
-        if path.stat().st_size > _MAX_KEPT_BYTES:
-            return {}
-        data = json.loads(path.read_text(encoding="utf-8"))
-        factors = data["factors"]
-        if data["key"] == key and data["digest"] == _factors_digest(key, factors):
-            return {str(k): float(v) for k, v in factors.items()}
-    except (OSError, ValueError, TypeError, KeyError, AttributeError):  # none kept, or not readable
-        pass
-    return {}
-
-
-def _save_factors(factors: dict[str, float]) -> None:
-    """Keep ``factors`` for the next run (atomically); a folder that cannot be written keeps none."""
-    path, key = _factors_file(), _factors_key()
-    if path is None or key is None or len(factors) > _MAX_KEPT:
-        return
-    text = json.dumps({"key": key, "digest": _factors_digest(key, factors), "factors": factors}, sort_keys=True)
-    try:
-        write_atomic(path, text)
-    except OSError:
-        pass
