@@ -38,6 +38,14 @@ def spec_data(path: Path = LAB) -> dict:
     return copy.deepcopy(yaml.safe_load(path.read_text()))
 
 
+@pytest.fixture(scope="session")
+def session_cache_home(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """One ``XDG_CACHE_HOME`` for the session's slow PyBullet lifts: the documented commands run
+    in it and the lab lift of tests/test_lift.py reads their slews from it (the same lift is
+    simulated once; run alone, each simulates its own)."""
+    return tmp_path_factory.mktemp("session-cache")
+
+
 @pytest.fixture
 def lab_data() -> dict:
     return spec_data(LAB)

@@ -88,10 +88,9 @@ def test_links_and_images_point_to_files(page: Path) -> None:
 # --- commands ---------------------------------------------------------------------------------
 
 @pytest.fixture(scope="session")
-def doc_session(tmp_path_factory: pytest.TempPathFactory) -> dict:
+def doc_session(tmp_path_factory: pytest.TempPathFactory, session_cache_home: Path) -> dict:
     """One result cache for every command, a work folder per page, and the results so far."""
-    cache = tmp_path_factory.mktemp("doc-examples-cache")
-    return {"cache": cache, "folders": {}, "results": {}, "by_key": {}, "factory": tmp_path_factory}
+    return {"cache": session_cache_home, "folders": {}, "results": {}, "by_key": {}, "factory": tmp_path_factory}
 
 
 def _folder(session: dict, page: Path) -> Path:

@@ -46,10 +46,11 @@ def at60() -> Crane:
 
 
 @pytest.fixture(scope="module")
-def lab_lift(lab: Crane):
-    """The lab crane at R 0.7 m with 0.45 kg (92 % of the rated 0.488 kg), PyBullet."""
+def lab_lift(lab: Crane, session_cache_home):
+    """The lab crane at R 0.7 m with 0.45 kg (92 % of the rated 0.488 kg), PyBullet: the README's
+    lift, its slews from the session's cache where the documented command ran first."""
     request = LiftRequest(0.9144, 0.7, 0.45, mat=Mat(0.05, 0.05), soil=Soil(50e3), engine=Engine.PYBULLET)
-    return check_lift(lab, request)
+    return check_lift(lab, request, cache_dir=session_cache_home / "crane-advisor")
 
 
 # ------------------------------------------------------------------------------- statics
