@@ -432,8 +432,8 @@ MUTANTS = [
       "            node.setdefault(path[-1], value)", "tests/test_lift_file.py::test_the_options_override_the_file"),
     # ---------------------------------------------------------------- the scan's fine band (issue 25)
     M("the fine band below the first failure not walked", "crane_advisor/envelope/scan.py",
-      "    for speed in fine_speeds(failed, max_speed, settings):  # back over the band below it at half the step",
-      "    for speed in []:",
+      "    pocket, in_pocket = walk(fine_speeds(failed, max_speed, settings))  # back over the band at half the step",
+      "    pocket, in_pocket = walk([])",
       "tests/test_screening.py::test_a_failure_pocket_in_the_fine_band_sets_the_limit_screened_or_not"),
     M("a verdict flip far from the threshold not a miss", "crane_advisor/envelope/screening.py",
       "    at_threshold = all(abs(s.min_stability_margin - threshold) <= tolerance for s in (screen, reference))",

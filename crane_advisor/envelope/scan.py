@@ -158,24 +158,24 @@ def scan_max_safe_speed(
     (0.525, 0.55)
     """
     walked: dict[float, Any] = {}  # the safe speeds walked
-    failed, failure = None, None
-    for speed in walk_speeds(max_speed, settings, also):
-        result = simulate(speed)
-        if not safe(result):
-            failed, failure = speed, result
-            break
-        walked[speed] = result
+
+    def walk(speeds: Iterable[float]) -> tuple[float | None, Any]:
+        """Walk ``speeds`` up to the first failure (speed and result; None: none), keeping the safe ones."""
+        for speed in speeds:
+            if speed not in walked:
+                result = simulate(speed)
+                if not safe(result):
+                    return speed, result
+                walked[speed] = result
+        return None, None
+
+    failed, failure = walk(walk_speeds(max_speed, settings, also))
     if failed is None:
         last = max(walked, default=0.0)
         return last, walked.get(last), True, None
-    for speed in fine_speeds(failed, max_speed, settings):  # back over the band below it at half the step
-        if speed in walked:
-            continue
-        result = simulate(speed)
-        if not safe(result):
-            failed, failure = speed, result
-            break
-        walked[speed] = result
+    pocket, in_pocket = walk(fine_speeds(failed, max_speed, settings))  # back over the band at half the step
+    if pocket is not None:
+        failed, failure = pocket, in_pocket
     low = max((v for v in walked if v < failed), default=0.0)
     last_result = walked.get(low)
     high = failed
