@@ -21,7 +21,7 @@ from functools import cache
 from pathlib import Path
 
 from crane_advisor.core.files import write_atomic
-from crane_advisor.core.user_cache import default_cache_dir
+from crane_advisor.core.user_cache import default_cache_dir, homeless
 
 __all__ = ["saved_factors", "save_factors", "MAX_KEPT", "MAX_KEPT_BYTES"]
 
@@ -34,7 +34,7 @@ MAX_KEPT_BYTES = 1_000_000
 def _factors_file() -> Path | None:
     """Where the factors are kept, or None (no home directory)."""
     folder = default_cache_dir()
-    return None if folder.parts[:1] == ("~",) else folder / "units.json"
+    return None if homeless(folder) else folder / "units.json"
 
 
 @cache

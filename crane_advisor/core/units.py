@@ -56,7 +56,7 @@ from typing import TYPE_CHECKING, Any
 
 from crane_advisor.core.errors import InputError
 from crane_advisor.core.unit_factors import save_factors, saved_factors
-from crane_advisor.core.user_cache import default_cache_dir
+from crane_advisor.core.user_cache import default_cache_dir, homeless
 
 if TYPE_CHECKING:
     import pint
@@ -210,7 +210,7 @@ def registry() -> "pint.UnitRegistry":
     import pint
 
     folder = default_cache_dir()
-    if folder.parts[:1] != ("~",):  # no home directory: no cache
+    if not homeless(folder):  # no home directory: no cache
         try:
             return pint.UnitRegistry(cache_folder=folder / "pint")
         except Exception:  # a folder that cannot be written, a file that another process is writing

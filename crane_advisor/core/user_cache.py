@@ -7,7 +7,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-__all__ = ["default_cache_dir"]
+__all__ = ["default_cache_dir", "homeless"]
 
 
 def default_cache_dir() -> Path:
@@ -27,6 +27,27 @@ def default_cache_dir() -> Path:
         return Path(base) / "crane-advisor"
     home = _home()
     return Path(home or "~") / ".cache" / "crane-advisor"
+
+
+def homeless(path: Path) -> bool:
+    """Whether ``path`` is under the literal ``~`` that :func:`default_cache_dir` gives when
+    there is no home directory: no cache is to be made there.
+
+    Parameters
+    ----------
+    path : Path
+        A cache folder or a file in it.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> homeless(Path("~") / ".cache" / "crane-advisor"), homeless(Path("/home/ann/.cache"))
+    (True, False)
+    """
+    return path.parts[:1] == ("~",)
 
 
 def _home() -> str | None:

@@ -24,7 +24,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from crane_advisor import __version__
-from crane_advisor.core.user_cache import default_cache_dir
+from crane_advisor.core.user_cache import default_cache_dir, homeless
 from crane_advisor.dynamics.outcome import Outcome
 
 __all__ = [
@@ -226,7 +226,7 @@ class ResultCache:
         if self.path is None:
             return None
         try:
-            if self.path.parts[:1] == ("~",):  # default_cache_dir found no home directory
+            if homeless(self.path):  # default_cache_dir found no home directory
                 raise OSError("no home directory: HOME is unset and the user has none")
             self.path.parent.mkdir(mode=0o700, parents=True, exist_ok=True)
             damage = self._create()
